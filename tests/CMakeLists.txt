@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test support: a main that takes --arms-scale=N (multiplies the
+# random-instance counts; env ARMS_TEST_SCALE does the same) and helpers.
+add_library(arms_test_support STATIC support/test_main.cpp)
+target_include_directories(arms_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(arms_test_support PUBLIC arms::control GTest::gtest arms_project_options)
+
+# One executable per tests/<area>/test_<component>.cpp, mirroring include/arms/<area>/.
+file(GLOB ARMS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+foreach(source IN LISTS ARMS_TEST_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(area ${dir} NAME)
+  if(area STREQUAL "package" OR area STREQUAL "cli" OR area STREQUAL "support")
+    continue()
+  endif()
+  set(target ${area}_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE arms_test_support)
+  gtest_discover_tests(${target} TEST_PREFIX "${area}." DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+endforeach()
+
+add_subdirectory(package)
+if(ARMS_BUILD_EXAMPLES)
+  add_subdirectory(cli)
+endif()
