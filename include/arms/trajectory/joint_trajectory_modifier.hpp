@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! The per-joint trajectory modifier: step 1 (velocity/acceleration QP) then
+//! step 2 (angle-limit lookahead), paper eq. (1)-(3), with per-sample
+//! diagnostics and a defined reaction to bad input.
+//!
+//! Guarantees (control-spec.md), from a state at rest inside the limits, for
+//! ANY command sequence including NaN and inf, every sample satisfies
+//!   (I1) theta_min <= theta_ref[k] <= theta_max
+//!   (I2) vmin <= (theta_ref[k] - theta_ref[k-1]) / T <= vmax
+//!   (I3) amin <= (theta_ref[k] - 2 theta_ref[k-1] + theta_ref[k-2]) / T^2 <= amax
+//! to rounding. Why: step 1's QP rows h = 0 are (I2)-(I3) against the final
+//! references, and it is always feasible because the previous velocity is
+//! inside [vmin, vmax] (qp/rate_qp.hpp); step 2 either accepts a candidate
+//! whose predicted stop is inside the limits or takes one braking step, and
+//! both keep the state "safe" (trajectory/angle_limit_filter.hpp).
+//!
+//! Two modes, chosen by TrajectorySettings::mode at construction:
+//!  * TrajectoryMode::kPaper (default): steps 1 and 2 exactly as above.
+//!  * TrajectoryMode::kNoOvershoot (beyond the paper, issue 6): when the QP
+//!    had to modify a sample, a target lookahead (trajectory/target_lookahead.hpp)
+//!    bounds its candidate so that the reference can stop at the newest
+//!    command instead of overshooting it, before step 2. Steps and ramps
+//!    steeper than vmax are then not overshot and a step is reached in the
+//!    discrete time-optimal time; (I1)-(I3), the bit-identical pass-through of
+//!    commands inside the limits, O(1) cost and no heap hold as in kPaper
+//!    (proofs in that header).
+//!
+//! @code
+//! arms::JointTrajectoryModifier<double> joint(arms::robot::arms_joint("theta32")->limits,
+//!                                             arms::TrajectorySettings<double>{0.0005, 1.0, 1.0},
+//!                                             /*initial angle, rad=*/0.0);
+//! // or, without overshooting steps: TrajectorySettings<double>{0.0005, 1.0, 1.0, arms::TrajectoryMode::kNoOvershoot}
+//! if (joint.config_error() != arms::ConfigError::kNone) { /* report arms::to_string(...) */ }
+//! for (;;) {  // every T = 0.5 ms
+//!   const auto sample = joint.step(theta_cmd);  // theta_ref lags theta_cmd by two samples
+//!   use(sample.theta_ref);
+//! }
+//! @endcode
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "arms/qp/rate_qp.hpp"
+#include "arms/trajectory/angle_limit_filter.hpp"
+#include "arms/trajectory/joint_limits.hpp"
+#include "arms/trajectory/target_lookahead.hpp"
+#include "arms/trajectory/velocity_acceleration_modifier.hpp"
+
+namespace arms {
+
+//! What happened to one sample, worst first when several apply.
+enum class TrajectoryStatus : std::uint8_t {
+  kOk = 0,                ///< normal operation (the command may still have been modified: see the flags)
+  kOutsideAngleLimits,    ///< the reference is outside [angle_min, angle_max] (started there): only motion back is accepted
+  kInfeasibleState,       ///< the QP had no feasible point (unreachable from a valid state); decelerating
+  kNonFiniteCommand,      ///< a NaN/inf command is in the 3-sample window: braking towards rest
+  kInvalidConfiguration,  ///< limits or settings failed validation: the reference holds its initial value
+};
+
+//! A short English description of `status`.
+[[nodiscard]] constexpr const char* to_string(TrajectoryStatus status) noexcept {
+  switch (status) {
+    case TrajectoryStatus::kOk: return "ok";
+    case TrajectoryStatus::kOutsideAngleLimits: return "outside angle limits, returning";
+    case TrajectoryStatus::kInfeasibleState: return "infeasible state, decelerating";
+    case TrajectoryStatus::kNonFiniteCommand: return "non-finite command, braking";
+    case TrajectoryStatus::kInvalidConfiguration: return "invalid configuration";
+  }
+  return "unknown";
+}
+
+//! One sample of the trajectory modifier, with diagnostics for a firmware log.
+template <typename Scalar>
+struct TrajectorySample {
+  Scalar phi_ref = Scalar(0);       ///< step-1 output phi_ref[k] (kNoOvershoot: after the target lookahead), rad
+  Scalar theta_ref = Scalar(0);     ///< final reference theta_ref[k], rad
+  Scalar velocity = Scalar(0);      ///< (theta_ref[k] - theta_ref[k-1]) / T, rad/s
+  Scalar acceleration = Scalar(0);  ///< (theta_ref[k] - 2 theta_ref[k-1] + theta_ref[k-2]) / T^2, rad/s^2
+  TrajectoryStatus status = TrajectoryStatus::kOk;
+  std::uint32_t active_rows = 0;    ///< QP rows active (bit 4 h + kind, qp::row_bit)
+  bool modified = false;            ///< step 1 changed the command (QP active or command rejected)
+  bool braking = false;             ///< step 2's braking branch ran
+  TargetKind target = TargetKind::kNone;  ///< kNoOvershoot: the target model the lookahead used (kNone: not applied)
+  bool target_limited = false;      ///< kNoOvershoot: the target lookahead changed step 1's candidate
+};
+
+//! Steps 1 and 2 for one joint. Allocation-free, O(1) per sample, noexcept.
+template <typename Scalar = double>
+class JointTrajectoryModifier {
+ public:
+  //! An unconfigured modifier: every step reports kInvalidConfiguration.
+  JointTrajectoryModifier() noexcept : error_(ConfigError::kNotANumber) {}
+
+  //! @param limits joint limits (validated here; see config_error())
+  //! @param settings T (s), w1, w2, mode (kPaper or kNoOvershoot)
+  //! @param angle initial angle at rest, rad; outside the limits is allowed
+  //!        (the reference then only moves back towards them)
+  JointTrajectoryModifier(const JointLimits<Scalar>& limits, const TrajectorySettings<Scalar>& settings = {},
+                          Scalar angle = Scalar(0)) noexcept
+      : limits_(limits), settings_(settings), error_(settings.validate(limits)) {
+    if (error_ != ConfigError::kNone) return;
+    step1_ = VelocityAccelerationModifier<Scalar>(limits, settings, std::isfinite(angle) ? angle : Scalar(0));
+    filter_ = AngleLimitFilter<Scalar>(limits, settings.period);
+    has_angle_limits_ = limits.has_angle_limits();
+    no_overshoot_ = settings.mode == TrajectoryMode::kNoOvershoot;
+    if (no_overshoot_) lookahead_ = TargetLookahead<Scalar>(limits, settings.period, step1_.ref1());
+  }
+
+  //! kNone when the limits and settings are valid.
+  [[nodiscard]] ConfigError config_error() const noexcept { return error_; }
+
+  //! Puts the joint at rest at `angle` (rad). A non-finite angle is refused
+  //! (kNonFiniteCommand, state unchanged).
+  [[nodiscard]] TrajectoryStatus reset(Scalar angle) noexcept {
+    if (error_ != ConfigError::kNone) return TrajectoryStatus::kInvalidConfiguration;
+    if (!std::isfinite(angle)) return TrajectoryStatus::kNonFiniteCommand;
+    step1_.reset(angle);
+    lookahead_.reset(angle);
+    return outside(angle) ? TrajectoryStatus::kOutsideAngleLimits : TrajectoryStatus::kOk;
+  }
+
+  //! One sample: theta_cmd[k] in, theta_ref[k] out (two samples late).
+  [[nodiscard]] TrajectorySample<Scalar> step(Scalar command) noexcept {
+    TrajectorySample<Scalar> out;
+    const Scalar ref1 = step1_.ref1();
+    const Scalar ref2 = step1_.ref2();
+    if (error_ != ConfigError::kNone) {
+      out.phi_ref = out.theta_ref = ref1;
+      out.status = TrajectoryStatus::kInvalidConfiguration;
+      return out;
+    }
+    const VelocityAccelerationResult<Scalar> s1 = step1_.propose(command);
+    out.phi_ref = s1.phi_ref;
+    out.active_rows = s1.active_rows;
+    out.modified = s1.command_rejected || s1.qp_status != qp::RateQpStatus::kUnmodified;
+    if (no_overshoot_) {
+      lookahead_.observe(command);
+      if (!s1.command_rejected && s1.qp_status == qp::RateQpStatus::kModified) {
+        const TargetLookaheadResult<Scalar> target = lookahead_.limit(s1.phi_ref, ref1, ref2);
+        out.phi_ref = target.phi_ref;
+        out.target = target.kind;
+        out.target_limited = target.limited;
+      }
+    }
+    if (has_angle_limits_) {
+      const AngleFilterResult<Scalar> s2 = filter_.filter(out.phi_ref, ref1, ref2);
+      out.theta_ref = s2.theta_ref;
+      out.braking = s2.braking;
+    } else {
+      out.theta_ref = out.phi_ref;
+    }
+    step1_.accept(out.theta_ref);
+    const Scalar t = settings_.period;
+    out.velocity = (out.theta_ref - ref1) / t;
+    out.acceleration = ((out.theta_ref - ref1) - (ref1 - ref2)) / (t * t);
+    if (s1.command_rejected) {
+      out.status = TrajectoryStatus::kNonFiniteCommand;
+    } else if (s1.qp_status == qp::RateQpStatus::kInfeasible) {
+      out.status = TrajectoryStatus::kInfeasibleState;
+    } else if (outside(out.theta_ref)) {
+      out.status = TrajectoryStatus::kOutsideAngleLimits;
+    }
+    return out;
+  }
+
+  [[nodiscard]] Scalar reference() const noexcept { return step1_.ref1(); }  ///< theta_ref[k], rad
+  [[nodiscard]] Scalar velocity() const noexcept {                           ///< rad/s
+    return (step1_.ref1() - step1_.ref2()) / settings_.period;
+  }
+  [[nodiscard]] const JointLimits<Scalar>& limits() const noexcept { return limits_; }
+  [[nodiscard]] const TrajectorySettings<Scalar>& settings() const noexcept { return settings_; }
+  [[nodiscard]] TrajectoryMode mode() const noexcept {  ///< the mode in effect (unknown values act as kPaper)
+    return no_overshoot_ ? TrajectoryMode::kNoOvershoot : TrajectoryMode::kPaper;
+  }
+
+ private:
+  [[nodiscard]] bool outside(Scalar angle) const noexcept {
+    return angle < limits_.angle_min || angle > limits_.angle_max;
+  }
+
+  JointLimits<Scalar> limits_{};
+  TrajectorySettings<Scalar> settings_{};
+  ConfigError error_ = ConfigError::kNone;
+  VelocityAccelerationModifier<Scalar> step1_{};
+  AngleLimitFilter<Scalar> filter_{};
+  TargetLookahead<Scalar> lookahead_{};
+  bool has_angle_limits_ = true;
+  bool no_overshoot_ = false;
+};
+
+using JointTrajectoryModifierd = JointTrajectoryModifier<double>;
+using JointTrajectoryModifierf = JointTrajectoryModifier<float>;
+
+}  // namespace arms

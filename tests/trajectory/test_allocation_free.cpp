@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// "No heap" proved by counting: global operator new/delete are replaced in
+// this test executable, and the per-sample calls run 10^5 times inside a
+// counting window that must see zero allocations.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <random>
+#include <vector>
+
+#include "arms/qp/rate_qp.hpp"
+#include "arms/robot/arms_joints.hpp"
+#include "arms/trajectory/joint_trajectory_modifier.hpp"
+#include "support/streams.hpp"
+#include "support/test_config.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+// The replacements pair malloc with free on purpose; GCC's
+// -Wmismatched-new-delete cannot see that they replace the global pair.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return ::operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return ::operator new(size, tag); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace {
+
+//! Runs `body` with allocation counting on and returns how many allocations it made.
+template <typename Body>
+long count_allocations(Body&& body) {
+  g_allocations = 0;
+  g_counting = true;
+  body();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(AllocationFree, CounterSeesAnAllocation) {  // the instrument works
+  const long n = count_allocations([] {
+    std::vector<int> v(10);
+    v[0] = 1;
+    EXPECT_EQ(v[0], 1);
+  });
+  EXPECT_GE(n, 1);
+}
+
+template <typename Scalar>
+void modifier_does_not_allocate() {
+  const auto lim = arms::robot::arms_joint(arms::robot::Joint::kTheta32).limits.template cast<Scalar>();
+  arms::JointTrajectoryModifier<Scalar> joint(lim, {}, Scalar(0));
+  arms::JointTrajectoryModifier<Scalar> wheel(arms::robot::arms_joint(arms::robot::Joint::kWheel).limits.template cast<Scalar>(), {}, Scalar(0));
+  // A stream that exercises every branch: QP active, braking, non-finite commands.
+  std::mt19937_64 rng(arms::test::kSeed + 40);
+  arms::test::RandomJoint j{arms::robot::arms_joint(arms::robot::Joint::kTheta32).limits, {}};
+  const std::vector<double> cmd = arms::test::random_stream(rng, j, arms::test::StreamKind::kMixed, 100000, true);
+  std::vector<Scalar> out(cmd.size());
+  long braking = 0;
+  const long n = count_allocations([&] {
+    for (std::size_t k = 0; k < cmd.size(); ++k) {
+      const auto s = joint.step(static_cast<Scalar>(cmd[k]));
+      const auto w = wheel.step(static_cast<Scalar>(cmd[k]));
+      out[k] = s.theta_ref + w.theta_ref;
+      braking += s.braking;
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(braking, 100);  // the braking branch really ran
+}
+
+TEST(AllocationFree, TrajectoryModifierDouble) { modifier_does_not_allocate<double>(); }
+TEST(AllocationFree, TrajectoryModifierFloat) { modifier_does_not_allocate<float>(); }
+
+TEST(AllocationFree, QpSolve) {
+  std::mt19937_64 rng(arms::test::kSeed + 41);
+  std::vector<arms::qp::RateQpProblem<double, 3>> problems(100000);
+  for (auto& p : problems) {
+    p.command = {arms::test::uniform(rng, -1, 1), arms::test::uniform(rng, -1, 1), arms::test::uniform(rng, -1, 1)};
+    p.ref1 = arms::test::uniform(rng, -0.01, 0.01);
+    p.ref2 = p.ref1 - arms::test::uniform(rng, -0.007, 0.007);
+    p.weight = {1, 1, 1};
+    p.step_min = -0.0075;
+    p.step_max = 0.0075;
+    p.curvature_min = -5e-5;
+    p.curvature_max = 5e-5;
+  }
+  double sum = 0;
+  const long n = count_allocations([&] {
+    for (const auto& p : problems) sum += arms::qp::solve(p).phi[0];
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+}  // namespace
