@@ -1,0 +1,10 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! Everything in arms_control.
+#pragma once
+
+#include "arms/control.hpp"
+#include "arms/qp.hpp"
+#include "arms/robot.hpp"
+#include "arms/sim.hpp"
+#include "arms/trajectory.hpp"

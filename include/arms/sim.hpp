@@ -1,0 +1,6 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! Umbrella header of the sim/ area: the mock joint plant.
+#pragma once
+
+#include "arms/sim/joint_plant.hpp"
