@@ -1,0 +1,36 @@
+# Tests of the arms_replay command-line contract (examples/replay), as CMake
+# scripts: tests/cli/replay_test.cmake runs one CASE per test.
+set(ARMS_REPLAY_CASES
+    help basic passthrough nonfinite period options demo mode error_mode
+    error_malformed_cmd error_malformed_t error_empty_cmd error_missing_field error_missing_cmd_column
+    error_empty_input error_unknown_option error_missing_value error_bad_value error_unknown_joint
+    error_vel_max error_angle_range error_period_zero error_period_negative)
+foreach(case IN LISTS ARMS_REPLAY_CASES)
+  add_test(NAME cli.replay.${case}
+           COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:arms_replay> -DCASE=${case}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/replay/${case}
+                   -DDEMO=${PROJECT_SOURCE_DIR}/examples/data/nonsmooth.csv
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.cmake)
+endforeach()
+
+# examples/exp1_joint_control: the paper's Exp. 1 on the mock plant. One test
+# runs it (CSV only) into the build tree, the next judges the CSV with
+# exp1_check.cpp (limits, |tau| <= F, contact, sine tracking, release).
+add_executable(exp1_check exp1_check.cpp)
+target_link_libraries(exp1_check PRIVATE arms::control arms_project_options)
+set(ARMS_EXP1_DIR ${CMAKE_CURRENT_BINARY_DIR}/exp1)
+add_test(NAME cli.exp1.run COMMAND exp1_joint_control --no-plot --output-dir ${ARMS_EXP1_DIR})
+set_tests_properties(cli.exp1.run PROPERTIES FIXTURES_SETUP arms_exp1_csv)
+add_test(NAME cli.exp1.check COMMAND exp1_check ${ARMS_EXP1_DIR}/exp1_joint_control.csv)
+set_tests_properties(cli.exp1.check PROPERTIES FIXTURES_REQUIRED arms_exp1_csv)
+
+# arms_replay's controller options (--controller psmc, --plant mock).
+set(ARMS_REPLAY_CONTROLLER_CASES
+    controller_help controller_open_loop controller_closed_loop controller_periods
+    controller_error_theta controller_error_no_theta controller_error_periods controller_error_options)
+foreach(case IN LISTS ARMS_REPLAY_CONTROLLER_CASES)
+  add_test(NAME cli.replay.${case}
+           COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:arms_replay> -DCASE=${case}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/replay/${case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_controller_test.cmake)
+endforeach()
