@@ -1,0 +1,12 @@
+# Google Benchmark executables, one per area (benchmarks/bench_<area>.cpp).
+# Run with e.g. --benchmark_repetitions=5 --benchmark_report_aggregates_only=true.
+find_package(benchmark REQUIRED)
+
+foreach(name IN ITEMS bench_qp bench_trajectory bench_control)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE arms::control arms_project_options benchmark::benchmark_main)
+endforeach()
+
+# The two trajectory modes side by side (issue 6: paper vs no-overshoot).
+add_executable(bench_trajectory_modes bench_trajectory_modes.cpp)
+target_link_libraries(bench_trajectory_modes PRIVATE arms::control arms_project_options benchmark::benchmark_main)
