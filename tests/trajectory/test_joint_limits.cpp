@@ -41,6 +41,7 @@ constexpr ConfigError kAllErrors[] = {
     ConfigError::kWeightNotPositive,
     ConfigError::kBrakingHorizonTooLong,
     ConfigError::kBelowResolution,
+    ConfigError::kUnknownMode,
 };
 
 template <typename S>
@@ -303,6 +304,16 @@ TYPED_TEST(JointLimitsTyped, BelowAngleResolution) {
   // The ARMS setting (0.5 ms, 200 rad/s^2, +-pi) is far above it in both types.
   const arms::JointLimits<S> arms_like{-pi, pi, S(-14.97), S(14.97), S(-200), S(200), S(10.6)};
   EXPECT_EQ(arms::TrajectorySettings<S>{}.validate(arms_like), ConfigError::kNone);
+}
+
+TEST(JointLimits, UnknownTrajectoryModeIsRejected) {
+  const arms::JointLimits<double> limits = valid_limits<double>();
+  arms::TrajectorySettings<double> settings;
+  EXPECT_EQ(settings.validate(limits), ConfigError::kNone);
+  settings.mode = arms::TrajectoryMode::kNoOvershoot;
+  EXPECT_EQ(settings.validate(limits), ConfigError::kNone);
+  settings.mode = static_cast<arms::TrajectoryMode>(7);
+  EXPECT_EQ(settings.validate(limits), ConfigError::kUnknownMode);
 }
 
 TEST(JointLimits, ToStringIsNonEmptyAndDistinct) {
