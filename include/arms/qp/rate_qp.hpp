@@ -96,7 +96,7 @@ struct RateQpProblem {
 template <typename Scalar, std::size_t N = 3>
 struct RateQpSolution {
   std::array<Scalar, N> phi{};     ///< optimal phi_h = c_h + e_h, rad
-  std::uint32_t active_rows = 0;   ///< bit row_bit(h, kind) set where that row holds with equality
+  std::uint32_t active_rows = 0;   ///< bit row_bit(h, kind) set where that row holds with equality (to 4 ulps); always 0 when kUnmodified (e = 0 needs no row, even if a command lies exactly on a bound)
   RateQpStatus status = RateQpStatus::kUnmodified;
 };
 
