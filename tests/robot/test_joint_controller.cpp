@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -115,6 +116,7 @@ TEST(JointController, RejectsBadConfiguration) {
   JointController<double> bad_traj(c, 0.0);
   EXPECT_EQ(bad_traj.config_error(), arms::JointConfigError::kTrajectoryInvalid);
   EXPECT_EQ(bad_traj.trajectory_error(), arms::ConfigError::kAccelerationMaxNotPositive);
+  EXPECT_EQ(bad_traj.controller_error(), arms::PsmcConfigError::kNone);  // not reached: no misleading error
   c = theta32_config(2, ReferenceHold::kLinear);
   c.gains.F = -1;
   JointController<double> bad_gains(c, 0.0);
@@ -122,6 +124,46 @@ TEST(JointController, RejectsBadConfiguration) {
   EXPECT_EQ(bad_gains.controller_error(), arms::PsmcConfigError::kTorqueLimitNotPositive);
   EXPECT_EQ(bad_gains.control(0.0).tau, 0.0);
   EXPECT_STRNE(arms::to_string(arms::JointConfigError::kDecimationInvalid), "");
+}
+
+// The joint's torque limit holds even when the gains carry none (F = +inf).
+TEST(JointController, AppliesTheJointTorqueLimit) {
+  JointControllerConfig<double> c = theta32_config(2, ReferenceHold::kLinear);
+  c.gains.F = std::numeric_limits<double>::infinity();
+  JointController<double> joint(c, 0.0);
+  ASSERT_EQ(joint.config_error(), arms::JointConfigError::kNone);
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    (void)joint.update_reference(1.5);
+    for (int i = 0; i < 2; ++i) worst = std::max(worst, std::abs(joint.control(0.0).tau));  // a blocked joint
+  }
+  EXPECT_EQ(worst, c.limits.torque_max);
+  c.gains.F = std::nan("");
+  EXPECT_EQ(JointController<double>(c, 0.0).controller_error(), arms::PsmcConfigError::kNotANumber);
+}
+
+// A joint that starts beyond its angle limit is brought back by the trajectory
+// modifier within the velocity and acceleration limits, not by a jump.
+TEST(JointController, StartOutsideTheLimitsReturnsWithinTheRateLimits) {
+  const JointControllerConfig<double> c = theta32_config(2, ReferenceHold::kLinear);
+  const double start = c.limits.angle_max + 0.5;
+  JointController<double> joint(c, start);
+  ASSERT_EQ(joint.config_error(), arms::JointConfigError::kNone);
+  EXPECT_EQ(joint.trajectory().reference(), start);
+  double r1 = start;
+  double r2 = start;
+  bool reported = false;
+  for (int k = 0; k < 4000; ++k) {
+    const auto s = joint.update_reference(0.0);
+    reported = reported || s.status == arms::TrajectoryStatus::kOutsideAngleLimits;
+    const double t = c.trajectory.period;
+    ASSERT_GE(s.theta_ref - r1, t * c.limits.velocity_min - 1e-12);
+    ASSERT_GE((s.theta_ref - r1) - (r1 - r2), t * t * c.limits.acceleration_min - 1e-12);
+    r2 = r1;
+    r1 = s.theta_ref;
+  }
+  EXPECT_TRUE(reported);
+  EXPECT_LT(joint.trajectory().reference(), c.limits.angle_max);
 }
 
 // The wheel: no angle filter, no angle limits, the torque still bounded.

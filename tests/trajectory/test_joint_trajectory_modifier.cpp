@@ -21,12 +21,12 @@ namespace {
 
 using arms::JointLimits;
 using arms::JointTrajectoryModifier;
+using arms::TrajectoryMode;
 using arms::TrajectorySample;
 using arms::TrajectorySettings;
 using arms::TrajectoryStatus;
-using arms::test::RandomJoint;
 using arms::test::StreamKind;
-using arms::test::Violations;
+using arms::test::StreamTally;
 using arms::test::satisfies_limits;
 
 // Tolerances, in ulps of the angle scale S = max(1, |angle limits|).
@@ -40,50 +40,20 @@ constexpr double kFloatTolUlps = 64;
 
 template <typename Scalar>
 void run_random_streams(long count, std::uint64_t seed, double tol_ulps, bool inject_non_finite) {
-  std::mt19937_64 rng(seed);
-  Violations worst;
-  long samples = 0;
-  long braking = 0;
+  StreamTally tally;
   long modified = 0;
-  long skipped = 0;
-  std::vector<Scalar> ref;
-  for (long n = 0; n < count; ++n) {
-    const RandomJoint j = arms::test::random_joint(rng);
-    const auto kind = static_cast<StreamKind>(n % static_cast<long>(StreamKind::kCount));
-    const auto length = static_cast<std::size_t>(arms::test::uniform(rng, 200, 2000));
-    const std::vector<double> cmd = arms::test::random_stream(rng, j, kind, length, inject_non_finite);
-    const JointLimits<Scalar> lim = j.limits.cast<Scalar>();
-    const TrajectorySettings<Scalar> settings{static_cast<Scalar>(j.settings.period), static_cast<Scalar>(j.settings.w1),
-                                              static_cast<Scalar>(j.settings.w2)};
-    const auto start = static_cast<Scalar>(arms::test::uniform(rng, j.limits.angle_min, j.limits.angle_max));
-    JointTrajectoryModifier<Scalar> m(lim, settings, start);
-    if (m.config_error() == arms::ConfigError::kBelowResolution && sizeof(Scalar) < sizeof(double)) {
-      ++skipped;  // float cannot resolve T^2 a next to the angle: validate() refuses, as it should
-      continue;
-    }
-    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone) << arms::to_string(m.config_error());
-    ref.clear();
-    for (const double c : cmd) {
-      const TrajectorySample<Scalar> s = m.step(static_cast<Scalar>(c));
-      ref.push_back(s.theta_ref);
-      braking += s.braking;
-      modified += s.modified;
-      ASSERT_NE(s.status, TrajectoryStatus::kInfeasibleState) << "stream " << n;
-      ASSERT_NE(s.status, TrajectoryStatus::kOutsideAngleLimits) << "stream " << n;
-    }
-    samples += static_cast<long>(cmd.size());
-    ASSERT_TRUE(satisfies_limits(lim, settings.period, start, ref, tol_ulps, &worst))
-        << "stream " << n << " kind " << static_cast<int>(kind) << " T=" << j.settings.period;
-  }
+  const auto count_modified = [&](const TrajectorySample<Scalar>& s) { modified += s.modified; };
+  ASSERT_NO_FATAL_FAILURE(arms::test::run_limit_streams<Scalar>(count, seed, tol_ulps, inject_non_finite,
+                                                                TrajectoryMode::kPaper, tally, count_modified));
   // The streams must actually exercise both branches, or the test proves nothing.
-  EXPECT_LT(skipped, count / 2);
-  EXPECT_GT(braking, samples / 100);
-  EXPECT_GT(modified, samples / 10);
+  const auto pct = [&](long x) { return 100.0 * static_cast<double>(x) / static_cast<double>(tally.samples); };
+  EXPECT_LT(tally.skipped, count / 2);
+  EXPECT_GT(tally.braking, tally.samples / 100);
+  EXPECT_GT(modified, tally.samples / 10);
   std::printf("[ streams ] %ld streams (%ld refused by validate()), %ld samples (%.1f%% modified, %.1f%% braking); worst excess in ulps of S: "
               "angle %.2f, velocity %.2f, acceleration %.2f (tolerance %.0f)\n",
-              count, skipped, samples, 100.0 * static_cast<double>(modified) / static_cast<double>(samples),
-              100.0 * static_cast<double>(braking) / static_cast<double>(samples), worst.angle, worst.velocity,
-              worst.acceleration, tol_ulps);
+              count, tally.skipped, tally.samples, pct(modified), pct(tally.braking), tally.worst.angle,
+              tally.worst.velocity, tally.worst.acceleration, tol_ulps);
 }
 
 // (I1)-(I3) for 10^5 random and adversarial streams (raise with --arms-scale=N).
@@ -99,93 +69,39 @@ TEST(JointTrajectoryModifier, LimitsHoldInFloat) {
   run_random_streams<float>(arms::test::scaled(20000), arms::test::kSeed + 3, kFloatTolUlps, true);
 }
 
-// Hand-made adversarial cases on the ARMS joint theta32.
-TEST(JointTrajectoryModifier, AdversarialCasesOnTheta32) {
-  const JointLimits<double> lim = arms::robot::arms_joint("theta32")->limits;
-  const TrajectorySettings<double> settings{};
-  const std::vector<std::vector<double>> streams = [&] {
-    std::vector<std::vector<double>> s;
-    s.emplace_back(4000, 100.0);                                   // a step far beyond the upper limit
-    s.emplace_back(4000, -1e6);                                    // a huge step below
-    std::vector<double> alt(4000);
-    for (std::size_t k = 0; k < alt.size(); ++k) alt[k] = (k % 2) ? 3.0 : -3.0;  // alternation at the sample rate
-    s.push_back(alt);
-    std::vector<double> ramp(4000);                                // ramp at 10x the velocity limit, into the limit
-    for (std::size_t k = 0; k < ramp.size(); ++k) ramp[k] = 149.7 * 0.0005 * static_cast<double>(k);
-    s.push_back(ramp);
-    std::vector<double> late(4000);                                // exactly at the limit, then beyond
-    for (std::size_t k = 0; k < late.size(); ++k) late[k] = k < 1000 ? lim.angle_max : lim.angle_max + 1e-9;
-    s.push_back(late);
-    return s;
-  }();
-  for (const double start : {0.0, lim.angle_max, lim.angle_min, lim.angle_max - 1e-12}) {
-    for (const auto& cmd : streams) {
-      JointTrajectoryModifier<double> m(lim, settings, start);
-      std::vector<double> ref;
-      for (const double c : cmd) ref.push_back(m.step(c).theta_ref);
-      EXPECT_TRUE(satisfies_limits(lim, settings.period, start, ref, kDoubleTolUlps, nullptr));
-    }
+// Regression (found by review): in float, when T^2 |a| is only tens of ulps
+// of the angle, rounding each braked angle to nearest shortened every braking
+// step by the same fraction of an ulp, and a full-speed stop ended 1.8 mrad
+// (10^4 ulps) past the limit. brake_step now never rounds the brake weaker.
+TEST(JointTrajectoryModifier, FloatBrakingDoesNotDriftPastTheLimit) {
+  const float t = 0.0005f;
+  const float th = 1.4397f;
+  const JointLimits<float> lim{-th, th, -6.93126f, 6.93126f, -13.7234f, 12.1176f, 1.0f};
+  const TrajectorySettings<float> settings{t, 1.0f, 1.0f};
+  ASSERT_EQ(settings.validate(lim), arms::ConfigError::kNone);  // T^2 |a| is about 20 ulps of the angle
+  for (const float target : {-100.0f, 100.0f}) {
+    const float start = target < 0 ? th : -th;
+    JointTrajectoryModifier<float> m(lim, settings, start);
+    std::vector<float> ref;
+    for (int k = 0; k < 20000; ++k) ref.push_back(m.step(target).theta_ref);
+    EXPECT_TRUE(satisfies_limits(lim, t, start, ref, kFloatTolUlps, nullptr));
   }
 }
 
-// A command inside the limits passes through bit-identical, two samples late.
+// Hand-made adversarial cases on the ARMS joint theta32.
+TEST(JointTrajectoryModifier, AdversarialCasesOnTheta32) {
+  arms::test::expect_limits_on_adversarial_streams(arms::robot::arms_joint("theta32")->limits,
+                                                   TrajectorySettings<double>{}, kDoubleTolUlps);
+}
+
+// A command inside the limits passes through bit-identical, two samples late,
+// without braking.
 template <typename Scalar>
 void check_pass_through(std::uint64_t seed, long count) {
-  std::mt19937_64 rng(seed);
-  long rejected = 0;
-  for (long n = 0; n < count; ++n) {
-    RandomJoint j = arms::test::random_joint(rng);
-    j.limits.angle_min = -3;
-    j.limits.angle_max = 3;
-    const double vmax = std::min(-j.limits.velocity_min, j.limits.velocity_max);
-    const double amax = std::min(-j.limits.acceleration_min, j.limits.acceleration_max);
-    // c(t) = c0 + sum A_i (1 - cos(w_i t)): starts at rest; |c'| <= sum A_i w_i, |c''| <= sum A_i w_i^2.
-    // Keep both at half the limits, and the excursion plus the lookahead's
-    // predicted stop inside the angle range, so the lookahead never objects. The
-    // prediction first accelerates one sample at a_up (ignoring vmax), then
-    // brakes at a_dn: a stop distance up to (v + T a_up)^2 / (2 |a_dn|) + 3 T (v + T a_up).
-    const double w1 = arms::test::log_uniform(rng, 0.5, 20);
-    const double w2 = arms::test::log_uniform(rng, 0.5, 20);
-    double a1 = arms::test::uniform(rng, 0, 1);
-    double a2 = arms::test::uniform(rng, 0, 1);
-    const double vel = a1 * w1 + a2 * w2;
-    const double acc = a1 * w1 * w1 + a2 * w2 * w2;
-    const double shrink = std::min({0.5 * vmax / vel, 0.5 * amax / acc, 0.5 / (a1 + a2)});
-    a1 *= shrink;
-    a2 *= shrink;
-    const double v_peak = a1 * w1 + a2 * w2;
-    const double c0 = arms::test::uniform(rng, -1, 1) * std::max(0.0, 1.5 - 2 * (a1 + a2));
-    const double t = j.settings.period;
-    const double a_up = std::max(-j.limits.acceleration_min, j.limits.acceleration_max);
-    const double v_pred = v_peak + t * a_up;
-    if (2 * (a1 + a2) + v_pred * v_pred / (2 * amax) + 3 * t * v_pred + std::abs(c0) > 2.9) {
-      ++rejected;
-      continue;
-    }
-    const JointLimits<Scalar> lim = j.limits.cast<Scalar>();
-    const TrajectorySettings<Scalar> settings{static_cast<Scalar>(t), static_cast<Scalar>(j.settings.w1),
-                                              static_cast<Scalar>(j.settings.w2)};
-    std::vector<Scalar> cmd(1500);
-    for (std::size_t k = 0; k < cmd.size(); ++k) {
-      const double s = static_cast<double>(k) * t;
-      cmd[k] = static_cast<Scalar>(c0 + a1 * (1 - std::cos(w1 * s)) + a2 * (1 - std::cos(w2 * s)));
-    }
-    JointTrajectoryModifier<Scalar> m(lim, settings, cmd[0]);
-    if (m.config_error() == arms::ConfigError::kBelowResolution && sizeof(Scalar) < sizeof(double)) {
-      ++rejected;  // float cannot resolve T^2 a: refused by validate()
-      continue;
-    }
-    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone);
-    for (std::size_t k = 0; k < cmd.size(); ++k) {
-      const TrajectorySample<Scalar> s = m.step(cmd[k]);
-      const Scalar expected = k >= 2 ? cmd[k - 2] : cmd[0];
-      ASSERT_EQ(s.theta_ref, expected) << "n=" << n << " k=" << k;  // bitwise: EXPECT_EQ on floating values
-      ASSERT_FALSE(s.modified);
-      ASSERT_FALSE(s.braking);
-      ASSERT_EQ(s.status, TrajectoryStatus::kOk);
-    }
-  }
-  EXPECT_LT(rejected, count / 2);  // most instances must really be tested
+  arms::test::check_pass_through<Scalar>(seed, count, TrajectoryMode::kPaper, [](const TrajectorySample<Scalar>& s) {
+    ASSERT_FALSE(s.braking);
+    ASSERT_EQ(s.status, TrajectoryStatus::kOk);
+  });
 }
 
 TEST(JointTrajectoryModifier, CommandsInsideTheLimitsPassThroughBitIdenticalTwoSamplesLate) {

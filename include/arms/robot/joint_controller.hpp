@@ -17,7 +17,9 @@
 //!   Tc-rate velocity is the T-rate velocity of theta_ref, so (I1) and (I2)
 //!   hold at Tc as well (a convex combination of two samples inside the limits);
 //!   the Tc-rate acceleration is concentrated at the period boundaries, where
-//!   the velocity changes by at most T amax within one Tc. Cost: the
+//!   the velocity changes by at most T amax within one Tc, so (I3) holds at
+//!   the T rate but the Tc-rate second difference reaches N amax there
+//!   (2 amax for ARMS). Cost: the
 //!   reference reaches PSMC (N-1)/N T later than with a zero-order hold.
 //! * kZeroOrder: r_i = theta_ref[k]. No added delay, but a staircase: PSMC's
 //!   inertia feed-forward M p'' and its derivative term see a step of up to
@@ -71,7 +73,7 @@ template <typename Scalar = double>
 struct JointControllerConfig {
   JointLimits<Scalar> limits{};               ///< rad, rad/s, rad/s^2, Nm
   TrajectorySettings<Scalar> trajectory{};    ///< T (s), w1, w2
-  PsmcGains<Scalar> gains{};                  ///< eq. (4); F is the torque limit actually applied, Nm
+  PsmcGains<Scalar> gains{};                  ///< eq. (4); the torque is limited to min(gains.F, limits.torque_max), Nm
   int decimation = 2;                         ///< N = T / Tc, controller samples per trajectory sample (ARMS: 2)
   ReferenceHold hold = ReferenceHold::kLinear;
 
@@ -90,30 +92,41 @@ class JointController {
   //! @param config the joint's configuration (validated here; see config_error())
   //! @param measured_angle the encoder angle at start, rad: the reference starts
   //!        at rest there (clamped into the angle limits) and PSMC is bumpless
+  //! @param config the joint's configuration (validated here; see config_error())
+  //! @param measured_angle the encoder angle at start, rad: the reference starts
+  //!        at rest there and PSMC is bumpless. A joint that starts outside its
+  //!        angle limits is brought back by the trajectory modifier, within the
+  //!        velocity and acceleration limits (status kOutsideAngleLimits), not
+  //!        by a jump of the reference.
+  //! @note The torque limit applied is min(gains.F, limits.torque_max), so a
+  //!       joint's torque limit holds even with gains whose F is +inf.
   JointController(const JointControllerConfig<Scalar>& config, Scalar measured_angle) noexcept : config_(config) {
+    if (config.limits.torque_max < config_.gains.F) config_.gains.F = config.limits.torque_max;  // NaN stays NaN: rejected below
     if (config.decimation < 1) {
       error_ = JointConfigError::kDecimationInvalid;
       return;
     }
     const Scalar start = std::isfinite(measured_angle) ? measured_angle : Scalar(0);
-    const Scalar ref0 = std::fmin(std::fmax(start, config.limits.angle_min), config.limits.angle_max);
-    trajectory_ = JointTrajectoryModifier<Scalar>(config.limits, config.trajectory, ref0);
-    if (trajectory_.config_error() != ConfigError::kNone) {
+    trajectory_ = JointTrajectoryModifier<Scalar>(config_.limits, config_.trajectory, start);
+    trajectory_error_ = trajectory_.config_error();
+    if (trajectory_error_ != ConfigError::kNone) {
       error_ = JointConfigError::kTrajectoryInvalid;
       return;
     }
-    if (psmc_.configure(config.gains, config.controller_period(), start) != PsmcConfigError::kNone) {
+    controller_error_ = psmc_.configure(config_.gains, config_.controller_period(), start);
+    if (controller_error_ != PsmcConfigError::kNone) {
       error_ = JointConfigError::kControllerInvalid;
       return;
     }
-    (void)psmc_.reset(start, ref0);  // on the sliding surface: bumpless when start == ref0
-    ref_prev_ = ref_ = ref0;
+    ref_prev_ = ref_ = start;
     error_ = JointConfigError::kNone;
   }
 
   [[nodiscard]] JointConfigError config_error() const noexcept { return error_; }
-  [[nodiscard]] ConfigError trajectory_error() const noexcept { return trajectory_.config_error(); }
-  [[nodiscard]] PsmcConfigError controller_error() const noexcept { return psmc_.config_error(); }
+  //! The trajectory modifier's error (kNone if it was valid or not reached).
+  [[nodiscard]] ConfigError trajectory_error() const noexcept { return trajectory_error_; }
+  //! PSMC's error (kNone if it was valid or not reached).
+  [[nodiscard]] PsmcConfigError controller_error() const noexcept { return controller_error_; }
 
   //! Every T: theta_cmd[k] in (rad), theta_ref[k] out. Starts a new hold period.
   [[nodiscard]] TrajectorySample<Scalar> update_reference(Scalar command) noexcept {
@@ -147,6 +160,8 @@ class JointController {
  private:
   JointControllerConfig<Scalar> config_{};
   JointConfigError error_ = JointConfigError::kNone;
+  ConfigError trajectory_error_ = ConfigError::kNone;
+  PsmcConfigError controller_error_ = PsmcConfigError::kNone;
   JointTrajectoryModifier<Scalar> trajectory_{};
   Psmc<Scalar> psmc_{};
   Scalar ref_prev_ = Scalar(0);  // theta_ref[k-1]

@@ -31,10 +31,10 @@
 //! limit, so its velocity lies between 0 and the previous one.
 //!
 //! *Rounding.* The margin T v that the prediction keeps over the braking path
-//! is far larger than the rounding of the O(L) braking steps in double; in
-//! float and with very small acceleration limits the braking path can
-//! accumulate up to about L^2/4 ulps of the angle. The tests state the
-//! tolerances they check.
+//! is far larger than the rounding of one accepted sample. The braking path
+//! itself is rounded so that it is never weaker than the exact one
+//! (brake_step), because a rounding bias there would add up over the L
+//! samples of a stop. The tests state the tolerances they check.
 //!
 //! ## States outside the limits (not covered by the spec)
 //! A reference that starts outside [theta_min, theta_max] (a joint resting
@@ -102,14 +102,30 @@ template <typename Scalar>
 //! @note When the saturation is inactive the result is mathematically
 //!       theta_ref[k-1]; it is returned exactly so that a braked joint is at
 //!       rest to the bit, not within an ulp of rest.
+//! @note Rounding never weakens the brake. theta_ref[k] is an angle, rounded
+//!       to the angle's ulp, while the velocity change T^2 a may be only tens
+//!       of those ulps (float, small accelerations): rounding to nearest would
+//!       then shorten every braking step by the same fraction of an ulp, and
+//!       that bias adds up over the L samples of a stop (found by review: 1.8
+//!       mrad past the limit in float). So the result is computed as
+//!       theta_ref[k-1] + s with s = p + T^2 a formed at the step's own scale,
+//!       and moved by one ulp towards theta_ref[k-1] if rounding made the
+//!       realised step longer than s. The brake is then at least as strong as
+//!       a (stronger by under one ulp of the angle: (I3) to rounding), and the
+//!       stop is never later than the exact braking path's.
 template <typename Scalar>
 [[nodiscard]] Scalar brake_step(Scalar ref1, Scalar ref2, Scalar period, Scalar acceleration_min,
                                 Scalar acceleration_max) noexcept {
   const Scalar t2 = period * period;
-  const Scalar wanted = -(ref1 - ref2) / t2;
+  const Scalar p = ref1 - ref2;
+  const Scalar wanted = -p / t2;
   if (wanted >= acceleration_min && wanted <= acceleration_max) return ref1;
   const Scalar a = std::min(std::max(wanted, acceleration_min), acceleration_max);
-  return Scalar(2) * ref1 - ref2 + t2 * a;
+  const Scalar step = p + t2 * a;  // same sign as p: saturated means |p| > T^2 |a|
+  Scalar theta = ref1 + step;
+  const Scalar realised = theta - ref1;
+  if (p > Scalar(0) ? realised > step : realised < step) theta = std::nextafter(theta, ref1);
+  return theta;
 }
 
 //! What the filter did with one sample.

@@ -78,8 +78,9 @@
 //! fixed one-step corrections, no heap, noexcept.
 //!
 //! *No overshoot of steps and steep ramps (the claim tests check).* Let the
-//! commands from sample k0 on be finite, non-decreasing and never above their
-//! final value c_f, with no two consecutive increments
+//! commands from sample k0 - 2 on (the whole QP window of sample k0; found by
+//! review: from k0 on is not enough) be finite, non-decreasing and never above
+//! their final value c_f, with no two consecutive increments
 //! Delta_k = theta_cmd[k] - theta_cmd[k-1] (k >= k0 - 1) both in (0, T vmax]:
 //! steps, ramps steeper than vmax (with a partial last increment), staircases
 //! of such. If the state before k0 is safe for theta_cmd[k0] (true at rest

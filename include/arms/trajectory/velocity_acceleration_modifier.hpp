@@ -7,7 +7,10 @@
 //! the QP looks two samples ahead (theta_cmd[k-1], theta_cmd[k]) to smooth the
 //! reference, and that lookahead is paid for with a 2-sample (1 ms at
 //! T = 0.5 ms) delay. A command that respects the limits comes out
-//! bit-identical, two samples late.
+//! bit-identical, two samples late, once the reference is on it: feasibility
+//! is judged against the final references, so after a modification (or a
+//! step-2 braking) a feasible command is still bent until the reference has
+//! caught up with it.
 #pragma once
 
 #include <array>
