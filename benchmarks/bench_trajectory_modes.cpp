@@ -7,8 +7,8 @@
 //! trajectory/target_lookahead.hpp whenever the QP modifies the sample).
 //!
 //! Streams (2^16 samples each, precomputed, cycled):
-//!  * `Realistic`: bench_trajectory.cpp's stream (mostly inside the limits,
-//!    QP ripples and steps, one stretch braking at the angle limit);
+//!  * `Realistic`: bench_support.hpp's realistic stream (mostly inside the
+//!    limits, QP ripples and steps, one stretch braking at the angle limit);
 //!  * `Steps`: +-0.5 rad steps every 0.25 s (the target lookahead runs on
 //!    nearly every sample of each approach);
 //!  * `SineBeyond`: 1.5 rad at 2 Hz (18.8 rad/s, 237 rad/s^2: beyond both limits);
@@ -26,62 +26,23 @@
 //! and compare the medians of the two modes on the same stream.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <random>
 #include <vector>
 
-#include "arms/robot.hpp"
 #include "arms/trajectory.hpp"
+#include "bench_support.hpp"
+
+using namespace arms_bench;
 
 namespace {
-
-constexpr std::size_t kStreamLength = std::size_t{1} << 16;  //!< samples, 32.8 s at T = 0.5 ms
-constexpr std::size_t kStreamMask = kStreamLength - 1;
-constexpr double kPeriod = 0.0005;  //!< T, s
-constexpr double kPi = 3.14159265358979323846;
-
-template <typename Scalar>
-arms::JointLimits<Scalar> theta32_limits() noexcept {
-  return arms::robot::arms_joint(arms::robot::Joint::kTheta32).limits.cast<Scalar>();
-}
-
-template <typename Scalar>
-arms::TrajectorySettings<Scalar> bench_settings(arms::TrajectoryMode mode) noexcept {
-  return {static_cast<Scalar>(kPeriod), Scalar(1), Scalar(1), mode};
-}
 
 // ---------------------------------------------------------------------------
 // Streams
 // ---------------------------------------------------------------------------
 
 enum class Stream : int { kRealistic, kSteps, kSineBeyond, kNoise, kWorst };
-
-double smoothstep(double x) noexcept {
-  const double s = std::min(std::max(x, 0.0), 1.0);
-  return s * s * (3.0 - 2.0 * s);
-}
-
-//! bench_trajectory.cpp's realistic stream, sample k (kept identical there).
-double realistic_command(std::size_t k) noexcept {
-  constexpr double kDuration = static_cast<double>(kStreamLength) * kPeriod;
-  const double t = static_cast<double>(k) * kPeriod;
-  double c = 0.6 * std::sin(2.0 * kPi * 13.0 * t / kDuration) + 0.15 * std::sin(2.0 * kPi * 56.0 * t / kDuration);
-  if (t >= 10.0 && t < 12.0) {
-    const double window = std::sin(kPi * (t - 10.0) / 2.0);
-    c += 0.12 * window * window * std::sin(2.0 * kPi * 7.0 * (t - 10.0));
-  }
-  if ((t >= 4.0 && t < 6.5) || (t >= 8.0 && t < 9.0)) c += 0.05;
-  if ((t >= 17.0 && t < 19.5) || (t >= 21.0 && t < 22.0)) c -= 0.05;
-  if (t >= 24.0 && t < 26.0) {
-    const double s = t < 25.0 ? smoothstep((t - 24.0) / 0.5) : smoothstep((26.0 - t) / 0.5);
-    c += s * (2.4 - c);
-  }
-  return c;
-}
 
 //! The commands of `stream` and the angle the joint starts at rest at.
 struct Commands {
@@ -169,86 +130,6 @@ const Prepared<Scalar>& prepared() {
 }
 
 // ---------------------------------------------------------------------------
-// Latency recorder (as in bench_trajectory.cpp)
-// ---------------------------------------------------------------------------
-
-class LatencyRecorder {
- public:
-  using Clock = std::chrono::steady_clock;
-  static constexpr std::size_t kBins = std::size_t{1}
-                                       << 14;  //!< 1 ns bins; slower calls land in the last (max is exact)
-
-  LatencyRecorder() : histogram_(kBins, 0), overhead_ns_(measure_overhead()) {}
-
-  template <typename Call>
-  void time(std::size_t index, Call& call) {
-    const Clock::time_point start = Clock::now();
-    benchmark::DoNotOptimize(index);
-    auto result = call(index);
-    benchmark::DoNotOptimize(result);
-    const Clock::time_point stop = Clock::now();
-    const std::int64_t raw = elapsed_ns(start, stop);
-    add(raw > overhead_ns_ ? raw - overhead_ns_ : 0);
-  }
-
-  [[nodiscard]] std::int64_t total_ns() const noexcept { return total_ns_; }
-
-  [[nodiscard]] double percentile(double q) const noexcept {
-    const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
-    std::uint64_t seen = 0;
-    for (std::size_t bin = 0; bin < kBins; ++bin) {
-      seen += histogram_[bin];
-      if (seen >= rank && seen > 0) return static_cast<double>(bin);
-    }
-    return static_cast<double>(kBins - 1);
-  }
-
-  void report(benchmark::State& state) const {
-    state.counters["p50_ns"] = percentile(0.5);
-    state.counters["p99_ns"] = percentile(0.99);
-    state.counters["p99.9_ns"] = percentile(0.999);
-    state.counters["max_ns"] = static_cast<double>(max_ns_);
-    state.counters["clock_ns"] = static_cast<double>(overhead_ns_);
-  }
-
- private:
-  static std::int64_t elapsed_ns(Clock::time_point start, Clock::time_point stop) noexcept {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count();
-  }
-
-  static std::int64_t measure_overhead() {
-    std::vector<std::int64_t> samples(std::size_t{1} << 16);
-    std::size_t index = 0;
-    for (std::int64_t& sample : samples) {
-      const Clock::time_point start = Clock::now();
-      benchmark::DoNotOptimize(index);
-      benchmark::DoNotOptimize(index);
-      const Clock::time_point stop = Clock::now();
-      sample = elapsed_ns(start, stop);
-    }
-    const auto middle = samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2);
-    std::nth_element(samples.begin(), middle, samples.end());
-    return *middle;
-  }
-
-  void add(std::int64_t ns) noexcept {
-    const auto bin = static_cast<std::size_t>(std::min<std::int64_t>(ns, static_cast<std::int64_t>(kBins - 1)));
-    ++histogram_[bin];
-    ++count_;
-    total_ns_ += ns;
-    max_ns_ = std::max(max_ns_, ns);
-  }
-
-  std::vector<std::uint64_t> histogram_;
-  std::int64_t overhead_ns_ = 0;
-  std::uint64_t count_ = 0;
-  std::int64_t total_ns_ = 0;
-  std::int64_t max_ns_ = 0;
-};
-
-constexpr benchmark::IterationCount kLatencyPasses = 16;
-
-// ---------------------------------------------------------------------------
 // Benchmark bodies
 // ---------------------------------------------------------------------------
 
@@ -264,13 +145,7 @@ void BM_Step(benchmark::State& state) {
   const Prepared<Scalar>& data = prepared<Scalar, S, M>();
   arms::JointTrajectoryModifier<Scalar> joint = make_joint<Scalar>(M, data.initial);
   benchmark::DoNotOptimize(&joint);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    arms::TrajectorySample<Scalar> sample = joint.step(data.command[k]);
-    benchmark::DoNotOptimize(sample);
-    k = (k + 1) & kStreamMask;
-  }
-  state.SetItemsProcessed(state.iterations());
+  run_throughput(state, kStreamLength, [&](std::size_t k) { return joint.step(data.command[k]); });
   set_counters(state, data);
 }
 
@@ -279,16 +154,7 @@ void BM_StepLatency(benchmark::State& state) {
   const Prepared<Scalar>& data = prepared<Scalar, S, M>();
   arms::JointTrajectoryModifier<Scalar> joint = make_joint<Scalar>(M, data.initial);
   benchmark::DoNotOptimize(&joint);
-  LatencyRecorder recorder;
-  auto call = [&](std::size_t k) { return joint.step(data.command[k]); };
-  for (auto _ : state) {
-    const std::int64_t before = recorder.total_ns();
-    for (std::size_t k = 0; k < kStreamLength; ++k) recorder.time(k, call);
-    state.SetIterationTime(1e-9 * static_cast<double>(recorder.total_ns() - before) /
-                           static_cast<double>(kStreamLength));
-  }
-  state.SetItemsProcessed(state.iterations());
-  recorder.report(state);
+  run_latency(state, kStreamLength, [&](std::size_t k) { return joint.step(data.command[k]); });
   set_counters(state, data);
 }
 

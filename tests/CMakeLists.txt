@@ -22,6 +22,21 @@ foreach(source IN LISTS ARMS_TEST_SOURCES)
   gtest_discover_tests(${target} TEST_PREFIX "${area}." DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The executables that count heap allocations (support/allocation_counter.hpp)
+# replace the global operator new/delete: each links the replacement once.
+foreach(target IN ITEMS trajectory_test_allocation_free trajectory_test_target_lookahead)
+  target_sources(${target} PRIVATE support/allocation_counter.cpp)
+endforeach()
+
+# The kinematics cross-check links orocos-kdl (a test-only dependency, Debian
+# liborocos-kdl-dev). Its CMake config defines orocos_kdl_LIBRARIES (a plain
+# library name) and orocos_kdl_INCLUDE_DIRS, no imported target.
+if(TARGET kinematics_test_kdl_crosscheck)
+  find_package(orocos_kdl CONFIG REQUIRED)
+  target_include_directories(kinematics_test_kdl_crosscheck SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(kinematics_test_kdl_crosscheck PRIVATE ${orocos_kdl_LIBRARIES})
+endif()
+
 add_subdirectory(package)
 if(ARMS_BUILD_EXAMPLES)
   add_subdirectory(cli)

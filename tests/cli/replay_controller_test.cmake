@@ -7,81 +7,12 @@
 # Plain CMake: if(... LESS/GREATER ...) compares decimal numbers as doubles.
 cmake_minimum_required(VERSION 3.21)
 
-foreach(var REPLAY CASE WORK_DIR)
-  if(NOT DEFINED ${var})
-    message(FATAL_ERROR "replay_controller_test.cmake: -D${var}=... is required")
-  endif()
-endforeach()
-file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR})
 set(BASE "t,cmd,phi_ref,theta_ref,velocity,acceleration,active_rows,modified,braking,status")
 set(COLUMNS t cmd phi_ref theta_ref velocity acceleration active_rows modified braking status tau proxy theta)
+include(${CMAKE_CURRENT_LIST_DIR}/replay_common.cmake)
 
 # ---------------------------------------------------------------------------
-# Helpers (as in replay_test.cmake)
-
-function(write_input name content)
-  file(WRITE ${WORK_DIR}/${name} "${content}")
-  set(${name} ${WORK_DIR}/${name} PARENT_SCOPE)
-endfunction()
-
-# replay(ARGS ...): runs the tool with an empty stdin; sets rc, out, err, header, rows.
-function(replay)
-  cmake_parse_arguments(PARSE_ARGV 0 R "" "" "ARGS")
-  file(WRITE ${WORK_DIR}/empty "")
-  execute_process(COMMAND ${REPLAY} ${R_ARGS} INPUT_FILE ${WORK_DIR}/empty
-                  RESULT_VARIABLE code OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-  string(REGEX REPLACE "\n$" "" text "${stdout}")
-  string(REPLACE "\n" ";" lines "${text}")
-  if(lines)
-    list(POP_FRONT lines first)
-  endif()
-  set(rc "${code}" PARENT_SCOPE)
-  set(out "${stdout}" PARENT_SCOPE)
-  set(err "${stderr}" PARENT_SCOPE)
-  set(header "${first}" PARENT_SCOPE)
-  set(rows "${lines}" PARENT_SCOPE)
-endfunction()
-
-function(fail what)
-  message(FATAL_ERROR "${CASE}: ${what}\n--- exit status: ${rc}\n--- stderr:\n${err}\n--- stdout (start):\n${out}")
-endfunction()
-
-function(expect_success expected_header)
-  if(NOT rc STREQUAL "0")
-    fail("expected exit status 0")
-  endif()
-  if(NOT header STREQUAL expected_header)
-    fail("header is \"${header}\", expected \"${expected_header}\"")
-  endif()
-endfunction()
-
-function(expect_error)
-  if(NOT rc STREQUAL "2")
-    fail("expected exit status 2")
-  endif()
-  foreach(regex IN LISTS ARGN)
-    if(NOT err MATCHES "${regex}")
-      fail("stderr does not match \"${regex}\"")
-    endif()
-  endforeach()
-endfunction()
-
-# field(<out> <row> <column>): one field of output row <row> (0-based, after the header).
-function(field out_var row column)
-  list(GET rows ${row} line)
-  string(REPLACE "," ";" fields "${line}")
-  list(FIND COLUMNS ${column} index)
-  list(GET fields ${index} value)
-  set(${out_var} "${value}" PARENT_SCOPE)
-endfunction()
-
-function(expect_rows count)
-  list(LENGTH rows n)
-  if(NOT n EQUAL count)
-    fail("${n} output rows, expected ${count}")
-  endif()
-endfunction()
+# Helpers (the shared ones are in replay_common.cmake)
 
 # The first 10 fields of every row (the trajectory modification's columns).
 function(trajectory_columns out_var)

@@ -23,6 +23,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "arms/control.hpp"
@@ -538,27 +539,22 @@ void check_eq4(std::uint64_t seed, double tol_eps, Eq4Stats* stats) {
   }
 }
 
-TEST(PsmcEq4, EverySampleSatisfiesBothRelationsDouble) {
+//! check_eq4 in Scalar, reported; the streams must exercise both regimes.
+template <typename Scalar>
+void expect_eq4(std::uint64_t seed) {
   Eq4Stats st;
-  check_eq4<double>(arms::test::kSeed + 7, 16.0, &st);
+  check_eq4<Scalar>(seed, 16.0, &st);
   std::printf(
-      "eq. (4), double: worst PID residual %.3f, sgn_F residual %.3f, reported sigma %.3f (eps * scale); "
+      "eq. (4), %s: worst PID residual %.3f, sgn_F residual %.3f, reported sigma %.3f (eps * scale); "
       "%ld of %ld samples saturated; %ld sequences diverged (unstable gains)\n",
-      st.pid, st.sigma, st.diag, st.saturated, st.samples, st.diverged);
+      sizeof(Scalar) == sizeof(double) ? "double" : "float", st.pid, st.sigma, st.diag, st.saturated, st.samples,
+      st.diverged);
   EXPECT_GT(st.saturated, st.samples / 20) << "the streams must exercise saturation";
   EXPECT_LT(st.saturated, st.samples - st.samples / 20) << "and the unsaturated regime";
 }
 
-TEST(PsmcEq4, EverySampleSatisfiesBothRelationsFloat) {
-  Eq4Stats st;
-  check_eq4<float>(arms::test::kSeed + 8, 16.0, &st);
-  std::printf(
-      "eq. (4), float: worst PID residual %.3f, sgn_F residual %.3f, reported sigma %.3f (eps * scale); "
-      "%ld of %ld samples saturated; %ld sequences diverged (unstable gains)\n",
-      st.pid, st.sigma, st.diag, st.saturated, st.samples, st.diverged);
-  EXPECT_GT(st.saturated, st.samples / 20);
-  EXPECT_LT(st.saturated, st.samples - st.samples / 20);
-}
+TEST(PsmcEq4, EverySampleSatisfiesBothRelationsDouble) { expect_eq4<double>(arms::test::kSeed + 7); }
+TEST(PsmcEq4, EverySampleSatisfiesBothRelationsFloat) { expect_eq4<float>(arms::test::kSeed + 8); }
 
 // ---------------------------------------------------------------------------
 // |tau| <= F and finite for any input; the status names what happened
@@ -651,17 +647,30 @@ TEST(PsmcBounded, TorqueFiniteAndWithinFForAnyInputFloat) { check_bounded<float>
 // Non-finite input policy
 // ---------------------------------------------------------------------------
 
+//! The setting of the twin tests below: a random 1000-sample stream and two
+//! identical controllers (a random configuration, F 1e-2..1e3 Nm) starting
+//! at its first angle.
+struct Twins {
+  Streams st;
+  Psmc<double> a;
+  Psmc<double> b;
+};
+
+Twins random_twins(std::mt19937_64& rng) {
+  RandomConfig cfg = random_config(rng);
+  cfg.gains.F = log_uniform(rng, 1e-2, 1e3);
+  Streams st = random_streams(rng, 1000, cfg.period);
+  const double start = st.theta[0];
+  return {std::move(st), Psmc<double>(cfg.gains, cfg.period, start), Psmc<double>(cfg.gains, cfg.period, start)};
+}
+
 // A non-finite reference is replaced by the last finite one: a twin fed that
 // reference by hand produces the same torques bit for bit.
 TEST(PsmcNonFinite, ReferenceIsHeld) {
   std::mt19937_64 rng(arms::test::kSeed + 11);
   const long sequences = arms::test::scaled(100);
   for (long n = 0; n < sequences; ++n) {
-    RandomConfig cfg = random_config(rng);
-    cfg.gains.F = log_uniform(rng, 1e-2, 1e3);
-    const Streams st = random_streams(rng, 1000, cfg.period);
-    Psmc<double> a(cfg.gains, cfg.period, st.theta[0]);
-    Psmc<double> b(cfg.gains, cfg.period, st.theta[0]);
+    auto [st, a, b] = random_twins(rng);
     double last = st.theta[0];
     for (std::size_t k = 0; k < st.ref.size(); ++k) {
       const bool bad = chance(rng, 0.2);
@@ -685,11 +694,7 @@ TEST(PsmcNonFinite, MeasurementGapIsInvisibleWhenTheJointStaysStill) {
   std::mt19937_64 rng(arms::test::kSeed + 12);
   const long sequences = arms::test::scaled(100);
   for (long n = 0; n < sequences; ++n) {
-    RandomConfig cfg = random_config(rng);
-    cfg.gains.F = log_uniform(rng, 1e-2, 1e3);
-    const Streams st = random_streams(rng, 1000, cfg.period);
-    Psmc<double> a(cfg.gains, cfg.period, st.theta[0]);
-    Psmc<double> b(cfg.gains, cfg.period, st.theta[0]);
+    auto [st, a, b] = random_twins(rng);
     PsmcSample<double> prev;
     std::size_t k = 0;
     double theta = st.theta[0];

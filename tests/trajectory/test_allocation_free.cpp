@@ -1,60 +1,24 @@
 // SPDX-License-Identifier: MIT
 // "No heap" proved by counting: global operator new/delete are replaced in
-// this test executable, and the per-sample calls run 10^5 times inside a
-// counting window that must see zero allocations.
+// this test executable (support/allocation_counter.cpp), and the per-sample
+// calls run 10^5 times inside a counting window that must see zero allocations.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <vector>
 
 #include "arms/qp/rate_qp.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/streams.hpp"
 #include "support/test_config.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
 
-// The replacements pair malloc with free on purpose; GCC's
-// -Wmismatched-new-delete cannot see that they replace the global pair.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return ::operator new(size, tag); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
-
-namespace {
-
-//! Runs `body` with allocation counting on and returns how many allocations it made.
-template <typename Body>
-long count_allocations(Body&& body) {
-  g_allocations = 0;
-  g_counting = true;
-  body();
-  g_counting = false;
-  return g_allocations.load();
-}
+using arms::test::count_allocations;
 
 TEST(AllocationFree, CounterSeesAnAllocation) {  // the instrument works
   const long n = count_allocations([] {

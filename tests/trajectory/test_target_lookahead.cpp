@@ -12,55 +12,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <vector>
 
 #include "arms/robot/arms_joints.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
 #include "arms/trajectory/target_lookahead.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/limits_check.hpp"
 #include "support/streams.hpp"
 #include "support/test_config.hpp"
-
-// "No heap" by counting, as in test_allocation_free.cpp: global operator new
-// is replaced in this executable and counts while a window is open.
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return ::operator new(size, tag); }
-// GCC 12 flags std::free in a replaced operator delete once vector code is
-// inlined around it (a known false positive of -Wmismatched-new-delete):
-// every allocation function above is malloc-based, so free is the match.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace {
 
@@ -76,20 +41,15 @@ using arms::TrajectoryStatus;
 using arms::VelocityAccelerationModifier;
 using arms::test::log_uniform;
 using arms::test::RandomJoint;
-using arms::test::satisfies_limits;
+using arms::test::settings_of;
 using arms::test::StreamKind;
+using arms::test::StreamTally;
 using arms::test::uniform;
-using arms::test::Violations;
 
 // Tolerances of (I1)-(I3), in ulps of S = max(1, |angle limits|): as in
 // test_joint_trajectory_modifier.cpp (the new candidates are formed like the QP's).
 constexpr double kDoubleTolUlps = 16;
 constexpr double kFloatTolUlps = 64;
-
-template <typename Scalar>
-TrajectorySettings<Scalar> settings_of(const TrajectorySettings<double>& s, TrajectoryMode mode) {
-  return {static_cast<Scalar>(s.period), static_cast<Scalar>(s.w1), static_cast<Scalar>(s.w2), mode};
-}
 
 // ---------------------------------------------------------------------------
 // Oracles
@@ -189,53 +149,27 @@ TEST(TargetLookahead, ModeNamesAndSelection) {
 
 template <typename Scalar>
 void run_random_streams(long count, std::uint64_t seed, double tol_ulps, bool inject_non_finite) {
-  std::mt19937_64 rng(seed);
-  Violations worst;
-  long samples = 0;
-  long braking = 0;
+  StreamTally tally;
   long limited = 0;
   long stop = 0;
   long track = 0;
-  long skipped = 0;
-  std::vector<Scalar> ref;
-  for (long n = 0; n < count; ++n) {
-    const RandomJoint j = arms::test::random_joint(rng);
-    const auto kind = static_cast<StreamKind>(n % static_cast<long>(StreamKind::kCount));
-    const auto length = static_cast<std::size_t>(uniform(rng, 200, 2000));
-    const std::vector<double> cmd = arms::test::random_stream(rng, j, kind, length, inject_non_finite);
-    const JointLimits<Scalar> lim = j.limits.cast<Scalar>();
-    const TrajectorySettings<Scalar> settings = settings_of<Scalar>(j.settings, TrajectoryMode::kNoOvershoot);
-    const auto start = static_cast<Scalar>(uniform(rng, j.limits.angle_min, j.limits.angle_max));
-    JointTrajectoryModifier<Scalar> m(lim, settings, start);
-    if (m.config_error() == arms::ConfigError::kBelowResolution && sizeof(Scalar) < sizeof(double)) {
-      ++skipped;
-      continue;
+  const auto check_sample = [&](const TrajectorySample<Scalar>& s) {
+    limited += s.target_limited;
+    stop += s.target == TargetKind::kStop;
+    track += s.target == TargetKind::kTrack;
+    if (s.target_limited) {
+      ASSERT_TRUE(s.modified);
     }
-    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone) << arms::to_string(m.config_error());
-    ref.clear();
-    for (const double c : cmd) {
-      const TrajectorySample<Scalar> s = m.step(static_cast<Scalar>(c));
-      ref.push_back(s.theta_ref);
-      braking += s.braking;
-      limited += s.target_limited;
-      stop += s.target == TargetKind::kStop;
-      track += s.target == TargetKind::kTrack;
-      ASSERT_NE(s.status, TrajectoryStatus::kInfeasibleState) << "stream " << n;
-      ASSERT_NE(s.status, TrajectoryStatus::kOutsideAngleLimits) << "stream " << n;
-      if (s.target_limited) {
-        ASSERT_TRUE(s.modified);
-      }
-      if (!s.braking) {
-        ASSERT_EQ(s.theta_ref, s.phi_ref);
-      }
+    if (!s.braking) {
+      ASSERT_EQ(s.theta_ref, s.phi_ref);
     }
-    samples += static_cast<long>(cmd.size());
-    ASSERT_TRUE(satisfies_limits(lim, settings.period, start, ref, tol_ulps, &worst))
-        << "stream " << n << " kind " << static_cast<int>(kind) << " T=" << j.settings.period;
-  }
-  EXPECT_LT(skipped, count / 2);
+  };
+  ASSERT_NO_FATAL_FAILURE(arms::test::run_limit_streams<Scalar>(count, seed, tol_ulps, inject_non_finite,
+                                                                TrajectoryMode::kNoOvershoot, tally, check_sample));
+  const long samples = tally.samples;
+  EXPECT_LT(tally.skipped, count / 2);
   // Every branch must be exercised, or the test proves nothing.
-  EXPECT_GT(braking, samples / 100);
+  EXPECT_GT(tally.braking, samples / 100);
   EXPECT_GT(limited, samples / 20);
   EXPECT_GT(stop, samples / 20);
   EXPECT_GT(track, samples / 200);
@@ -243,8 +177,8 @@ void run_random_streams(long count, std::uint64_t seed, double tol_ulps, bool in
   std::printf(
       "[ streams ] %ld streams (%ld refused), %ld samples: target limited %.1f%% (stop %.1f%%, track %.1f%%), "
       "braking %.1f%%; worst excess in ulps of S: angle %.2f, velocity %.2f, acceleration %.2f (tolerance %.0f)\n",
-      count, skipped, samples, pct(limited), pct(stop), pct(track), pct(braking), worst.angle, worst.velocity,
-      worst.acceleration, tol_ulps);
+      count, tally.skipped, samples, pct(limited), pct(stop), pct(track), pct(tally.braking), tally.worst.angle,
+      tally.worst.velocity, tally.worst.acceleration, tol_ulps);
 }
 
 TEST(TargetLookahead, LimitsHoldOnRandomAndAdversarialStreams) {
@@ -261,85 +195,25 @@ TEST(TargetLookahead, LimitsHoldInFloat) {
 
 // The hand-made adversarial cases of the paper's mode, on theta32, in the new mode.
 TEST(TargetLookahead, AdversarialCasesOnTheta32) {
-  const JointLimits<double> lim = arms::robot::arms_joint("theta32")->limits;
-  const TrajectorySettings<double> settings{0.0005, 1, 1, TrajectoryMode::kNoOvershoot};
-  std::vector<std::vector<double>> streams;
-  streams.emplace_back(4000, 100.0);
-  streams.emplace_back(4000, -1e6);
-  std::vector<double> alt(4000);
-  for (std::size_t k = 0; k < alt.size(); ++k) alt[k] = (k % 2) ? 3.0 : -3.0;
-  streams.push_back(alt);
-  std::vector<double> ramp(4000);
-  for (std::size_t k = 0; k < ramp.size(); ++k) ramp[k] = 149.7 * 0.0005 * static_cast<double>(k);
-  streams.push_back(ramp);
-  std::vector<double> late(4000);
-  for (std::size_t k = 0; k < late.size(); ++k) late[k] = k < 1000 ? lim.angle_max : lim.angle_max + 1e-9;
-  streams.push_back(late);
-  for (const double start : {0.0, lim.angle_max, lim.angle_min, lim.angle_max - 1e-12}) {
-    for (const auto& cmd : streams) {
-      JointTrajectoryModifier<double> m(lim, settings, start);
-      std::vector<double> ref;
-      for (const double c : cmd) ref.push_back(m.step(c).theta_ref);
-      EXPECT_TRUE(satisfies_limits(lim, settings.period, start, ref, kDoubleTolUlps, nullptr));
-    }
-  }
+  arms::test::expect_limits_on_adversarial_streams(arms::robot::arms_joint("theta32")->limits,
+                                                   {0.0005, 1, 1, TrajectoryMode::kNoOvershoot}, kDoubleTolUlps);
 }
 
 // ---------------------------------------------------------------------------
 // Pass-through
 // ---------------------------------------------------------------------------
 
-// The generator of test_joint_trajectory_modifier.cpp's pass-through test:
+// The pass-through test of test_joint_trajectory_modifier.cpp in the new mode:
 // c(t) = c0 + sum A_i (1 - cos(w_i t)) at half the velocity and acceleration
-// limits, far enough inside the angle range for eq. (3)'s lookahead.
+// limits, far enough inside the angle range for eq. (3)'s lookahead, never
+// reaches the target lookahead.
 template <typename Scalar>
 void check_pass_through(std::uint64_t seed, long count) {
-  std::mt19937_64 rng(seed);
-  long rejected = 0;
-  for (long n = 0; n < count; ++n) {
-    RandomJoint j = arms::test::random_joint(rng);
-    j.limits.angle_min = -3;
-    j.limits.angle_max = 3;
-    const double vmax = std::min(-j.limits.velocity_min, j.limits.velocity_max);
-    const double amax = std::min(-j.limits.acceleration_min, j.limits.acceleration_max);
-    const double w1 = log_uniform(rng, 0.5, 20);
-    const double w2 = log_uniform(rng, 0.5, 20);
-    double a1 = uniform(rng, 0, 1);
-    double a2 = uniform(rng, 0, 1);
-    const double shrink =
-        std::min({0.5 * vmax / (a1 * w1 + a2 * w2), 0.5 * amax / (a1 * w1 * w1 + a2 * w2 * w2), 0.5 / (a1 + a2)});
-    a1 *= shrink;
-    a2 *= shrink;
-    const double v_peak = a1 * w1 + a2 * w2;
-    const double c0 = uniform(rng, -1, 1) * std::max(0.0, 1.5 - 2 * (a1 + a2));
-    const double t = j.settings.period;
-    const double a_up = std::max(-j.limits.acceleration_min, j.limits.acceleration_max);
-    const double v_pred = v_peak + t * a_up;
-    if (2 * (a1 + a2) + v_pred * v_pred / (2 * amax) + 3 * t * v_pred + std::abs(c0) > 2.9) {
-      ++rejected;
-      continue;
-    }
-    const JointLimits<Scalar> lim = j.limits.cast<Scalar>();
-    std::vector<Scalar> cmd(1500);
-    for (std::size_t k = 0; k < cmd.size(); ++k) {
-      const double s = static_cast<double>(k) * t;
-      cmd[k] = static_cast<Scalar>(c0 + a1 * (1 - std::cos(w1 * s)) + a2 * (1 - std::cos(w2 * s)));
-    }
-    JointTrajectoryModifier<Scalar> m(lim, settings_of<Scalar>(j.settings, TrajectoryMode::kNoOvershoot), cmd[0]);
-    if (m.config_error() == arms::ConfigError::kBelowResolution && sizeof(Scalar) < sizeof(double)) {
-      ++rejected;
-      continue;
-    }
-    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone);
-    for (std::size_t k = 0; k < cmd.size(); ++k) {
-      const TrajectorySample<Scalar> s = m.step(cmd[k]);
-      ASSERT_EQ(s.theta_ref, k >= 2 ? cmd[k - 2] : cmd[0]) << "n=" << n << " k=" << k;  // bitwise
-      ASSERT_FALSE(s.modified);
-      ASSERT_FALSE(s.target_limited);
-      ASSERT_EQ(s.target, TargetKind::kNone);
-    }
-  }
-  EXPECT_LT(rejected, count / 2);
+  arms::test::check_pass_through<Scalar>(seed, count, TrajectoryMode::kNoOvershoot,
+                                         [](const TrajectorySample<Scalar>& s) {
+                                           ASSERT_FALSE(s.target_limited);
+                                           ASSERT_EQ(s.target, TargetKind::kNone);
+                                         });
 }
 
 TEST(TargetLookahead, CommandsInsideTheLimitsPassThroughBitIdenticalTwoSamplesLate) {
@@ -856,15 +730,14 @@ TEST(TargetLookahead, PerSampleCallsDoNotAllocate) {
   std::mt19937_64 rng(arms::test::kSeed + 113);
   RandomJoint j{lim, {}};
   const std::vector<double> cmd = arms::test::random_stream(rng, j, StreamKind::kMixed, 100000, true);
-  g_allocations = 0;
-  g_counting = true;
   double sink = 0;
-  for (const double c : cmd) {
-    sink += d.step(c).theta_ref;
-    sink += static_cast<double>(f.step(static_cast<float>(c)).theta_ref);
-  }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  const long n = arms::test::count_allocations([&] {
+    for (const double c : cmd) {
+      sink += d.step(c).theta_ref;
+      sink += static_cast<double>(f.step(static_cast<float>(c)).theta_ref);
+    }
+  });
+  EXPECT_EQ(n, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
