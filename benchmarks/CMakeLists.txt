@@ -10,3 +10,14 @@ endforeach()
 # The two trajectory modes side by side (issue 6: paper vs no-overshoot).
 add_executable(bench_trajectory_modes bench_trajectory_modes.cpp)
 target_link_libraries(bench_trajectory_modes PRIVATE arms::control arms_project_options benchmark::benchmark_main)
+
+# The kinematics area; with orocos-kdl (test-only dependency) also KDL's numerical IK for comparison.
+add_executable(bench_kinematics bench_kinematics.cpp)
+target_link_libraries(bench_kinematics PRIVATE arms::control arms_project_options benchmark::benchmark_main)
+find_package(orocos_kdl CONFIG QUIET)
+if(orocos_kdl_FOUND)
+  target_compile_definitions(bench_kinematics PRIVATE ARMS_BENCH_WITH_KDL)
+  target_include_directories(bench_kinematics PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(bench_kinematics PRIVATE ${orocos_kdl_LIBRARIES})
+endif()

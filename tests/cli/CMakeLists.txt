@@ -34,3 +34,15 @@ foreach(case IN LISTS ARMS_REPLAY_CONTROLLER_CASES)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/replay/${case}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_controller_test.cmake)
 endforeach()
+
+# arms_kinematics (examples/kinematics): fk/ik round trips, statuses, malformed input.
+set(ARMS_KINEMATICS_CASES
+    help round_trip_arm1 round_trip_arm2 round_trip_arm3 round_trip_arm4 unreachable invalid_target
+    error_malformed error_field_count error_missing_column error_missing_heading error_empty_input
+    error_unknown_option error_bad_arm error_missing_arm error_missing_command)
+foreach(case IN LISTS ARMS_KINEMATICS_CASES)
+  add_test(NAME cli.kinematics.${case}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:arms_kinematics> -DCASE=${case}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/kinematics/${case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/kinematics_test.cmake)
+endforeach()

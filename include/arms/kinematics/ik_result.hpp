@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! What every closed-form IK of the kinematics/ area returns: the joint
+//! angles, a status, which solution branch was taken and how far the answer
+//! is from the target. Plus the small angle helpers the arms share.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+namespace arms::kinematics {
+
+//! Outcome of one IK call. The angles are always finite and inside the joint limits.
+enum class IkStatus : std::uint8_t {
+  kOk = 0,          ///< the target is reached exactly (to rounding) by a branch inside the joint limits
+  kUnreachable,     ///< the target is outside the workspace: the answer reaches its projection onto it
+  kJointLimit,      ///< no branch reaching the target is inside the joint limits: the answer is the
+                    ///< branch, clamped into the limits, whose end point is nearest the target
+  kInvalidTarget,   ///< the target has a NaN or infinite component: the current angles are returned
+};
+
+//! A short English description of `status`, for logs and command-line tools.
+[[nodiscard]] constexpr const char* to_string(IkStatus status) noexcept {
+  switch (status) {
+    case IkStatus::kOk: return "ok";
+    case IkStatus::kUnreachable: return "unreachable";
+    case IkStatus::kJointLimit: return "joint_limit";
+    case IkStatus::kInvalidTarget: return "invalid_target";
+  }
+  return "unknown";
+}
+
+//! Why an arm's parameters were rejected. `kNone` means valid.
+enum class GeometryError : std::uint8_t {
+  kNone = 0,               ///< valid
+  kNotFinite,              ///< a length, offset, mount entry or limit is NaN or infinite
+  kLengthNotPositive,      ///< a link length or the wheel radius is <= 0 (or < 0 where 0 is allowed)
+  kAxisSignInvalid,        ///< an axis sign is neither +1 nor -1
+  kMountNotRotation,       ///< the mount rotation is not orthonormal with determinant +1 (to 1e-6)
+  kAngleRangeEmpty,        ///< a joint has angle_min >= angle_max
+  kAngleRangeTooWide,      ///< a joint range is wider than [-pi, pi] (the IK wraps angles into it)
+};
+
+//! A short English description of `error`.
+[[nodiscard]] constexpr const char* to_string(GeometryError error) noexcept {
+  switch (error) {
+    case GeometryError::kNone: return "valid";
+    case GeometryError::kNotFinite: return "a parameter is NaN or infinite";
+    case GeometryError::kLengthNotPositive: return "link lengths and the wheel radius must be positive";
+    case GeometryError::kAxisSignInvalid: return "axis signs must be +1 or -1";
+    case GeometryError::kMountNotRotation: return "the mount rotation must be a rotation matrix";
+    case GeometryError::kAngleRangeEmpty: return "angle_min must be less than angle_max";
+    case GeometryError::kAngleRangeTooWide: return "joint ranges must lie inside [-pi, pi]";
+  }
+  return "unknown error";
+}
+
+//! Pass as `preferred_branch` to take the feasible branch closest to the current angles.
+inline constexpr std::uint8_t kClosestBranch = 0xFF;
+
+//! The answer of an N-joint IK.
+template <typename Scalar, int N>
+struct IkResult {
+  Eigen::Matrix<Scalar, N, 1> q = Eigen::Matrix<Scalar, N, 1>::Zero();  ///< joint angles, rad, inside the limits
+  IkStatus status = IkStatus::kOk;  ///< see IkStatus
+  std::uint8_t branch = 0;          ///< the branch taken (each arm documents its bits)
+  std::uint8_t feasible_branches = 0;  ///< bit b set: branch b reaches the target inside the limits
+  bool singular = false;  ///< a joint was undetermined by the target (kept at its current angle)
+  Scalar error = Scalar(0);  ///< distance from FK(q) to the target position, m
+  Scalar heading_error = Scalar(0);  ///< Arm 1 only: achieved minus target wheel heading, wrapped, rad
+};
+
+namespace detail {
+
+template <typename Scalar>
+inline constexpr Scalar kPi = Scalar(3.14159265358979323846);
+
+//! `angle` wrapped into [-pi, pi].
+template <typename Scalar>
+[[nodiscard]] inline Scalar wrap_angle(Scalar angle) noexcept {
+  if (angle >= -kPi<Scalar> && angle <= kPi<Scalar>) return angle;
+  constexpr Scalar two_pi = Scalar(2) * kPi<Scalar>;
+  // The IK's angles are sums of at most three atan2 results and offsets: one or two
+  // turns away at most, handled without the (slow) remainder.
+  if (angle > kPi<Scalar> && angle <= Scalar(3) * kPi<Scalar>) {
+    angle -= two_pi;
+  } else if (angle < -kPi<Scalar> && angle >= Scalar(-3) * kPi<Scalar>) {
+    angle += two_pi;
+  } else {
+    angle = std::remainder(angle, two_pi);
+  }
+  if (angle > kPi<Scalar>) angle = kPi<Scalar>;  // rounding may land just past pi
+  if (angle < -kPi<Scalar>) angle = -kPi<Scalar>;
+  return angle;
+}
+
+template <typename Scalar>
+[[nodiscard]] constexpr Scalar clamp(Scalar x, Scalar lo, Scalar hi) noexcept {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
+
+template <typename Scalar, int N>
+[[nodiscard]] inline bool all_finite(const Eigen::Matrix<Scalar, N, 1>& v) noexcept {
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+//! Checks a joint range [lo, hi] for the IK (finite, non-empty, inside [-pi, pi]).
+template <typename Scalar>
+[[nodiscard]] inline GeometryError check_range(Scalar lo, Scalar hi) noexcept {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return GeometryError::kNotFinite;
+  if (!(lo < hi)) return GeometryError::kAngleRangeEmpty;
+  // A little slack: Table I's +-180 deg converted to rad may round past pi in float.
+  const Scalar slack = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
+  if (lo < -kPi<Scalar> - slack || hi > kPi<Scalar> + slack) return GeometryError::kAngleRangeTooWide;
+  return GeometryError::kNone;
+}
+
+template <typename Scalar>
+[[nodiscard]] inline GeometryError check_sign(Scalar s) noexcept {
+  return (s == Scalar(1) || s == Scalar(-1)) ? GeometryError::kNone : GeometryError::kAxisSignInvalid;
+}
+
+template <typename Scalar>
+[[nodiscard]] inline GeometryError check_rotation(const Eigen::Matrix<Scalar, 3, 3>& r) noexcept {
+  for (int i = 0; i < 9; ++i) {
+    if (!std::isfinite(r.data()[i])) return GeometryError::kNotFinite;
+  }
+  const Scalar orthogonality = (r.transpose() * r - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff();
+  const Scalar det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1)) -
+                     r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0)) +
+                     r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
+  if (!(orthogonality <= Scalar(1e-6)) || !(det > Scalar(0))) return GeometryError::kMountNotRotation;
+  return GeometryError::kNone;
+}
+
+//! Joint angle from a geometric angle: theta = wrap(sign (phi - offset)). Inverse of phi = sign theta + offset.
+template <typename Scalar>
+[[nodiscard]] inline Scalar to_joint(Scalar phi, Scalar sign, Scalar offset) noexcept {
+  return wrap_angle(sign * (phi - offset));
+}
+
+//! True when every angle of `q` is in [lo, hi] (component-wise).
+template <typename Scalar, int N, std::size_t M>
+[[nodiscard]] inline bool inside(const Eigen::Matrix<Scalar, N, 1>& q, const std::array<Scalar, M>& lo,
+                                 const std::array<Scalar, M>& hi) noexcept {
+  static_assert(static_cast<std::size_t>(N) == M, "one limit per joint");
+  for (int i = 0; i < N; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!(q[i] >= lo[k] && q[i] <= hi[k])) return false;
+  }
+  return true;
+}
+
+template <typename Scalar, int N, std::size_t M>
+[[nodiscard]] inline Eigen::Matrix<Scalar, N, 1> clamp_into(const Eigen::Matrix<Scalar, N, 1>& q,
+                                                             const std::array<Scalar, M>& lo,
+                                                             const std::array<Scalar, M>& hi) noexcept {
+  static_assert(static_cast<std::size_t>(N) == M, "one limit per joint");
+  Eigen::Matrix<Scalar, N, 1> out;
+  for (int i = 0; i < N; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out[i] = clamp(q[i], lo[k], hi[k]);
+  }
+  return out;
+}
+
+}  // namespace detail
+}  // namespace arms::kinematics

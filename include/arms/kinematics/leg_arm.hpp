@@ -1,0 +1,315 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! Arms 2 and 3 (the general-purpose, series-elastic arms): an abduction
+//! joint followed by two parallel pitch joints. Closed-form IK with all four
+//! branches, FK and the analytic Jacobian. Arm 3 is the mirror image of
+//! Arm 2 (mirrored()); see docs/kinematics.md for the structure and why.
+//!
+//! ## Model (mount frame M: origin on the abduction axis, x_M = that axis)
+//! Geometric angles phi_j = axis_sign_j theta_j + zero_offset_j. With
+//! X = -l1 sin(phi2) - l2 sin(phi2 + phi3), Z = -l1 cos(phi2) - l2 cos(phi2 + phi3)
+//! (the planar two-link of planar_two_link.hpp, d = hip_offset):
+//! @code
+//!   p_M = R_x(phi1) (X, d, Z)          p_B = mount_position + mount_rotation p_M
+//! @endcode
+//! phi = 0: the leg hangs straight down (-z_M), offset d sideways.
+//!
+//! ## Inverse (proof sketch)
+//! R_x(phi1) keeps x and rotates (y, z): the foot's distance r from the x_M
+//! axis satisfies r^2 = d^2 + Z^2, so Z = -+sqrt(r^2 - d^2) (branch bit 1:
+//! 0 foot below the pitch axis, Z <= 0; 1 above) and
+//! phi1 = atan2(p_z, p_y) - atan2(Z, d). X = p_x. The planar inverse gives
+//! (phi2, phi3) with branch bit 0 (0: phi3 >= 0, 1: phi3 <= 0).
+//! Unreachable targets: r < |d| is lifted radially onto r = |d| (Z = 0), then
+//! (X, Z) is scaled onto the annulus |l1 - l2| <= rho <= l1 + l2 at the same
+//! abduction: the nearest reachable point in the leg plane that contains the
+//! (lifted) target, so `error` is that distance. With d = 0 that is the exact
+//! nearest point of the spherical shell.
+//! Singular: r = 0 with d = 0 (the foot on the abduction axis): phi1 is kept
+//! at its current value (`singular`).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/planar_two_link.hpp"
+
+namespace arms::kinematics {
+
+//! Geometry and joint limits of an abduction + pitch + pitch arm (ARMS Arms 2 and 3).
+//! An aggregate: every number a user with the CAD model would change.
+template <typename Scalar = double>
+struct LegArmParameters {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+
+  Vector3 mount_position = Vector3::Zero();     ///< a point of the abduction axis in the torso frame, m
+  Matrix3 mount_rotation = Matrix3::Identity();  ///< mount frame axes in the torso frame (x = abduction axis)
+  Scalar hip_offset = Scalar(0);   ///< signed offset of the pitch plane along the abducted y_M, m
+  Scalar thigh = Scalar(0.2);      ///< first pitch axis to second pitch axis, m (> 0)
+  Scalar shank = Scalar(0.2);      ///< second pitch axis to the foot, m (> 0)
+  std::array<Scalar, 3> axis_sign{{1, 1, 1}};    ///< +1 or -1: phi_j = axis_sign_j theta_j + zero_offset_j
+  std::array<Scalar, 3> zero_offset{{0, 0, 0}};  ///< rad
+  std::array<Scalar, 3> angle_min{{-1, -1, -1}};  ///< joint angle lower limits, rad (>= -pi)
+  std::array<Scalar, 3> angle_max{{1, 1, 1}};     ///< joint angle upper limits, rad (<= pi)
+
+  //! Checks every field; never throws or allocates.
+  [[nodiscard]] GeometryError validate() const noexcept {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(mount_position[i])) return GeometryError::kNotFinite;
+    }
+    if (!std::isfinite(hip_offset) || !std::isfinite(thigh) || !std::isfinite(shank)) {
+      return GeometryError::kNotFinite;
+    }
+    if (!(thigh > Scalar(0)) || !(shank > Scalar(0))) return GeometryError::kLengthNotPositive;
+    if (const GeometryError e = detail::check_rotation(mount_rotation); e != GeometryError::kNone) return e;
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (!std::isfinite(zero_offset[j])) return GeometryError::kNotFinite;
+      if (const GeometryError e = detail::check_sign(axis_sign[j]); e != GeometryError::kNone) return e;
+      if (const GeometryError e = detail::check_range(angle_min[j], angle_max[j]); e != GeometryError::kNone) {
+        return e;
+      }
+    }
+    return GeometryError::kNone;
+  }
+
+  //! The same parameters in another scalar type.
+  template <typename Other>
+  [[nodiscard]] LegArmParameters<Other> cast() const noexcept {
+    LegArmParameters<Other> out;
+    out.mount_position = mount_position.template cast<Other>();
+    out.mount_rotation = mount_rotation.template cast<Other>();
+    out.hip_offset = static_cast<Other>(hip_offset);
+    out.thigh = static_cast<Other>(thigh);
+    out.shank = static_cast<Other>(shank);
+    for (std::size_t j = 0; j < 3; ++j) {
+      out.axis_sign[j] = static_cast<Other>(axis_sign[j]);
+      out.zero_offset[j] = static_cast<Other>(zero_offset[j]);
+      out.angle_min[j] = static_cast<Other>(angle_min[j]);
+      out.angle_max[j] = static_cast<Other>(angle_max[j]);
+    }
+    return out;
+  }
+};
+
+//! The mirror image of `arm` in the torso's x-z plane (y -> -y): Arm 3 from Arm 2.
+//! @note Mirrored joint 1 angles are negated (theta31 = -theta21 gives the
+//!       mirrored foot; Table I: theta21 in [-90, 30] deg, theta31 in [-30, 90] deg),
+//!       joints 2 and 3 are equal. FK(mirrored, (-q1, q2, q3)) = diag(1, -1, 1) FK(arm, q),
+//!       bit for bit (every product only changes sign).
+template <typename Scalar>
+[[nodiscard]] LegArmParameters<Scalar> mirrored(const LegArmParameters<Scalar>& arm) noexcept {
+  LegArmParameters<Scalar> out = arm;
+  const Eigen::Matrix<Scalar, 3, 1> m(Scalar(1), Scalar(-1), Scalar(1));
+  out.mount_position = m.cwiseProduct(arm.mount_position);
+  out.mount_rotation = m.asDiagonal() * arm.mount_rotation * m.asDiagonal();
+  out.hip_offset = -arm.hip_offset;
+  out.zero_offset[0] = -arm.zero_offset[0];
+  out.angle_min[0] = -arm.angle_max[0];
+  out.angle_max[0] = -arm.angle_min[0];
+  return out;
+}
+
+//! Closed-form kinematics of an abduction + pitch + pitch arm. Stateless apart from its parameters.
+template <typename Scalar = double>
+class LegArm {
+ public:
+  using Parameters = LegArmParameters<Scalar>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Result = IkResult<Scalar, 3>;
+  static constexpr int kBranches = 4;  ///< bit 0: knee phi3 <= 0; bit 1: foot above the pitch axis
+
+  LegArm() = default;
+  //! @param parameters must validate() to kNone (not checked here: check once at start-up)
+  explicit LegArm(const Parameters& parameters) noexcept : p_(parameters) {}
+
+  [[nodiscard]] const Parameters& parameters() const noexcept { return p_; }
+
+  //! Foot position in the torso frame, m, for joint angles `q`, rad.
+  [[nodiscard]] Vector3 fk(const Vector3& q) const noexcept {
+    return p_.mount_position + p_.mount_rotation * fk_mount(geometric(q));
+  }
+
+  //! d(foot position in the torso frame)/dq, m/rad (column j: joint j).
+  [[nodiscard]] Matrix3 jacobian(const Vector3& q) const noexcept {
+    const Vector3 phi = geometric(q);
+    using std::cos;
+    using std::sin;
+    const Scalar s1 = sin(phi[0]), c1 = cos(phi[0]);
+    const Scalar s2 = sin(phi[1]), c2 = cos(phi[1]);
+    const Scalar s23 = sin(phi[1] + phi[2]), c23 = cos(phi[1] + phi[2]);
+    const Scalar x = -p_.thigh * s2 - p_.shank * s23;
+    const Scalar z = -p_.thigh * c2 - p_.shank * c23;
+    const Scalar d = p_.hip_offset;
+    Matrix3 jm;
+    // dp/dphi1 = dR_x/dphi1 (X, d, Z).
+    jm(0, 0) = Scalar(0);
+    jm(1, 0) = -s1 * d - c1 * z;
+    jm(2, 0) = c1 * d - s1 * z;
+    // dp/dphi2 = R_x (dX, 0, dZ) with dX/dphi2 = Z, dZ/dphi2 = -X.
+    jm(0, 1) = z;
+    jm(1, 1) = s1 * x;
+    jm(2, 1) = -c1 * x;
+    // dp/dphi3: dX = -l2 cos(phi2 + phi3), dZ = l2 sin(phi2 + phi3).
+    const Scalar dx3 = -p_.shank * c23;
+    const Scalar dz3 = p_.shank * s23;
+    jm(0, 2) = dx3;
+    jm(1, 2) = -s1 * dz3;
+    jm(2, 2) = c1 * dz3;
+    for (int j = 0; j < 3; ++j) jm.col(j) *= p_.axis_sign[static_cast<std::size_t>(j)];
+    return p_.mount_rotation * jm;
+  }
+
+  //! Joint angles that put the foot at `target` (torso frame, m).
+  //! @param current the present joint angles, rad: the tie-breaker between branches and the value of an
+  //!        undetermined joint
+  //! @param preferred_branch a branch (0..3) to take when it is feasible, else kClosestBranch
+  //! @return angles inside the limits (always finite), the status, the branch and the position error
+  [[nodiscard]] Result ik(const Vector3& target, const Vector3& current,
+                          std::uint8_t preferred_branch = kClosestBranch) const noexcept {
+    Result out;
+    if (!detail::all_finite(target) || !detail::all_finite(current)) {
+      out.q = detail::clamp_into(detail::all_finite(current) ? current : Vector3::Zero().eval(), p_.angle_min,
+                                 p_.angle_max);
+      out.status = IkStatus::kInvalidTarget;
+      out.error = std::numeric_limits<Scalar>::infinity();
+      return out;
+    }
+    using std::atan2;
+    using std::sqrt;
+    const Vector3 pm = p_.mount_rotation.transpose() * (target - p_.mount_position);
+    const Vector3 phi_now = geometric(current);
+    const Scalar d = p_.hip_offset;
+    const Scalar scale = std::fabs(d) + p_.thigh + p_.shank;
+    const Scalar tolerance = sqrt(std::numeric_limits<Scalar>::epsilon()) * scale;
+    Scalar py = pm[1], pz = pm[2];
+    Scalar r2 = py * py + pz * pz;
+    bool singular = false;
+    bool projected = false;
+    Scalar lift2 = Scalar(0);
+    if (r2 < d * d) {  // inside the cylinder the hip offset sweeps: lift onto it
+      const Scalar r = sqrt(r2);
+      projected = std::fabs(d) - r > tolerance;
+      lift2 = (std::fabs(d) - r) * (std::fabs(d) - r);
+      if (r > Scalar(0)) {
+        py *= std::fabs(d) / r;
+        pz *= std::fabs(d) / r;
+      } else {  // on the axis: keep the current abduction
+        py = d * std::cos(phi_now[0]);
+        pz = d * std::sin(phi_now[0]);
+      }
+      r2 = d * d;
+    }
+    const Scalar zabs = sqrt(r2 - d * d > Scalar(0) ? r2 - d * d : Scalar(0));
+    const Scalar axis_angle = atan2(pz, py);
+    const Scalar offset_angle = atan2(zabs, d);  // atan2(Z, d) for Z = +zabs; atan2(-zabs, d) = -offset_angle
+    if (!(r2 > Scalar(0))) singular = true;       // d == 0 and the foot on the abduction axis
+    Vector3 candidate[kBranches];
+    Scalar planar_error2[2];  // squared distance moved by the planar projection, per abduction branch
+    // Both abduction branches have the same planar distance rho^2 = X^2 + Z^2, so they share
+    // cos b, sin b and beta; only psi = atan2(-X, -Z) differs: psi(Z = +zabs) = +-pi - psi(Z = -zabs).
+    const detail::PlanarTwoLink<Scalar> planar = detail::planar_two_link(pm[0], -zabs, p_.thigh, p_.shank, phi_now[1]);
+    projected = projected || planar.projected;
+    singular = singular || planar.singular;
+    const Scalar psi_down = Scalar(0.5) * (planar.a[0] + planar.a[1]);
+    const Scalar beta = Scalar(0.5) * (planar.a[1] - planar.a[0]);
+    // The target on the pitch axis itself (X = Z = 0): planar_two_link chose the point from the
+    // current angle; both abduction branches then use that same planar answer.
+    const bool same_planar = planar.singular || (pm[0] == Scalar(0) && zabs == Scalar(0));
+    for (int up = 0; up < 2; ++up) {
+      const Scalar phi1 = singular && !(r2 > Scalar(0)) ? phi_now[0] : axis_angle - (up ? offset_angle : -offset_angle);
+      Scalar a[2] = {planar.a[0], planar.a[1]};
+      Scalar zr = planar.z;
+      if (up && !same_planar) {
+        const Scalar psi_up = std::copysign(detail::kPi<Scalar>, -pm[0]) - psi_down;
+        a[0] = psi_up - beta;
+        a[1] = psi_up + beta;
+        zr = -planar.z;
+      }
+      const Scalar z = up ? zabs : -zabs;
+      planar_error2[up] = (pm[0] - planar.x) * (pm[0] - planar.x) + (z - zr) * (z - zr);
+      for (int knee = 0; knee < 2; ++knee) {
+        const int b = knee | (up << 1);
+        candidate[b] = joint(Vector3(phi1, a[knee], planar.b[knee]));
+      }
+    }
+    // Feasible branches, then the choice.
+    int best = -1;
+    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
+    for (int b = 0; b < kBranches; ++b) {
+      if (!detail::inside(candidate[b], p_.angle_min, p_.angle_max)) continue;
+      out.feasible_branches = static_cast<std::uint8_t>(out.feasible_branches | (1u << b));
+      const Scalar cost = (candidate[b] - current).squaredNorm();
+      if (b == preferred_branch) {
+        best = b;
+        best_cost = -Scalar(1);
+      } else if (cost < best_cost) {
+        best = b;
+        best_cost = cost;
+      }
+    }
+    out.singular = singular;
+    if (best >= 0) {
+      out.q = candidate[best];
+      out.branch = static_cast<std::uint8_t>(best);
+      // The lift onto the cylinder is along y of the leg plane, the planar move within it: orthogonal.
+      out.error = sqrt(lift2 + planar_error2[best >> 1]);
+      out.status = projected && out.error > tolerance ? IkStatus::kUnreachable : IkStatus::kOk;
+      return out;
+    }
+    // No branch inside the limits: clamp each and keep the one whose foot is nearest the target.
+    best_cost = std::numeric_limits<Scalar>::infinity();
+    for (int b = 0; b < kBranches; ++b) {
+      const Vector3 q = detail::clamp_into(candidate[b], p_.angle_min, p_.angle_max);
+      const Scalar error = (fk(q) - target).norm();
+      if (error < best_cost) {
+        best = b;
+        best_cost = error;
+        out.q = q;
+      }
+    }
+    out.branch = static_cast<std::uint8_t>(best);
+    out.error = best_cost;
+    out.status = IkStatus::kJointLimit;
+    return out;
+  }
+
+  //! Geometric angles phi (rad) from joint angles theta: phi_j = axis_sign_j theta_j + zero_offset_j.
+  [[nodiscard]] Vector3 geometric(const Vector3& q) const noexcept {
+    return Vector3(p_.axis_sign[0] * q[0] + p_.zero_offset[0], p_.axis_sign[1] * q[1] + p_.zero_offset[1],
+                   p_.axis_sign[2] * q[2] + p_.zero_offset[2]);
+  }
+
+ private:
+  [[nodiscard]] Vector3 joint(const Vector3& phi) const noexcept {
+    return Vector3(detail::to_joint(phi[0], p_.axis_sign[0], p_.zero_offset[0]),
+                   detail::to_joint(phi[1], p_.axis_sign[1], p_.zero_offset[1]),
+                   detail::to_joint(phi[2], p_.axis_sign[2], p_.zero_offset[2]));
+  }
+
+  [[nodiscard]] Vector3 fk_mount(const Vector3& phi) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Scalar s1 = sin(phi[0]), c1 = cos(phi[0]);
+    const Scalar x = -p_.thigh * sin(phi[1]) - p_.shank * sin(phi[1] + phi[2]);
+    const Scalar z = -p_.thigh * cos(phi[1]) - p_.shank * cos(phi[1] + phi[2]);
+    const Scalar d = p_.hip_offset;
+    return Vector3(x, c1 * d - s1 * z, s1 * d + c1 * z);
+  }
+
+  Parameters p_{};
+};
+
+using LegArmParametersd = LegArmParameters<double>;
+using LegArmParametersf = LegArmParameters<float>;
+using LegArmd = LegArm<double>;
+using LegArmf = LegArm<float>;
+
+}  // namespace arms::kinematics

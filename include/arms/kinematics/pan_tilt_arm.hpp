@@ -1,0 +1,283 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! Arm 4 (the manipulation arm on top of the torso): yaw theta41 about the
+//! mount's z axis, then pitch theta42. Closed-form IK (both branches), FK
+//! with the end-effector orientation, and the analytic Jacobian.
+//!
+//! ## Model (mount frame M: origin on the yaw axis, z_M = the yaw axis)
+//! phi_j = axis_sign_j theta_j + zero_offset_j.
+//! @code
+//!   pointing u_M = R_z(phi1) R_y(phi2) x = (cos phi1 cos phi2, sin phi1 cos phi2, -sin phi2)
+//!   tip      p_M = (0, 0, h) + l u_M        h = shoulder_offset, l = link_length
+//!   orientation R_B = mount_rotation R_z(phi1) R_y(phi2)  (x = pointing direction)
+//! @endcode
+//! phi = 0 points along +x_M; positive pitch points down.
+//!
+//! ## Inverse (proof sketch)
+//! Two joints reach the sphere |p_M - (0, 0, h)| = l; the direction
+//! u = (p_M - (0, 0, h)) / |.| fixes the angles up to one flip:
+//! branch 0 phi2 = atan2(-u_z, |u_xy|) in [-pi/2, pi/2], phi1 = atan2(u_y, u_x);
+//! branch 1 phi2' = pi - phi2, phi1' = phi1 + pi (same u). A target off the
+//! sphere is projected radially onto it (the nearest point; kUnreachable).
+//! Singular: u vertical (on the yaw axis): phi1 is kept at its current value;
+//! the target at the shoulder itself: the current direction is kept.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "arms/kinematics/ik_result.hpp"
+
+namespace arms::kinematics {
+
+//! Geometry and joint limits of a yaw + pitch arm (ARMS Arm 4). An aggregate.
+template <typename Scalar = double>
+struct PanTiltArmParameters {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+
+  Vector3 mount_position = Vector3::Zero();     ///< a point of the yaw axis, torso frame, m
+  Matrix3 mount_rotation = Matrix3::Identity();  ///< mount frame axes in the torso frame (z = yaw axis)
+  Scalar shoulder_offset = Scalar(0);  ///< mount origin to the pitch axis along z_M, m (any sign)
+  Scalar link_length = Scalar(0.25);   ///< pitch axis to the end-effector point, m (> 0)
+  std::array<Scalar, 2> axis_sign{{1, 1}};    ///< +1 or -1: phi_j = axis_sign_j theta_j + zero_offset_j
+  std::array<Scalar, 2> zero_offset{{0, 0}};  ///< rad
+  std::array<Scalar, 2> angle_min{{-1, -1}};  ///< rad (>= -pi)
+  std::array<Scalar, 2> angle_max{{1, 1}};    ///< rad (<= pi)
+
+  //! Checks every field; never throws or allocates.
+  [[nodiscard]] GeometryError validate() const noexcept {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(mount_position[i])) return GeometryError::kNotFinite;
+    }
+    if (!std::isfinite(shoulder_offset) || !std::isfinite(link_length)) return GeometryError::kNotFinite;
+    if (!(link_length > Scalar(0))) return GeometryError::kLengthNotPositive;
+    if (const GeometryError e = detail::check_rotation(mount_rotation); e != GeometryError::kNone) return e;
+    for (std::size_t j = 0; j < 2; ++j) {
+      if (!std::isfinite(zero_offset[j])) return GeometryError::kNotFinite;
+      if (const GeometryError e = detail::check_sign(axis_sign[j]); e != GeometryError::kNone) return e;
+      if (const GeometryError e = detail::check_range(angle_min[j], angle_max[j]); e != GeometryError::kNone) {
+        return e;
+      }
+    }
+    return GeometryError::kNone;
+  }
+
+  template <typename Other>
+  [[nodiscard]] PanTiltArmParameters<Other> cast() const noexcept {
+    PanTiltArmParameters<Other> out;
+    out.mount_position = mount_position.template cast<Other>();
+    out.mount_rotation = mount_rotation.template cast<Other>();
+    out.shoulder_offset = static_cast<Other>(shoulder_offset);
+    out.link_length = static_cast<Other>(link_length);
+    for (std::size_t j = 0; j < 2; ++j) {
+      out.axis_sign[j] = static_cast<Other>(axis_sign[j]);
+      out.zero_offset[j] = static_cast<Other>(zero_offset[j]);
+      out.angle_min[j] = static_cast<Other>(angle_min[j]);
+      out.angle_max[j] = static_cast<Other>(angle_max[j]);
+    }
+    return out;
+  }
+};
+
+//! Closed-form kinematics of a yaw + pitch arm.
+template <typename Scalar = double>
+class PanTiltArm {
+ public:
+  using Parameters = PanTiltArmParameters<Scalar>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Jacobian = Eigen::Matrix<Scalar, 6, 2>;  ///< rows: tip velocity (m/rad), then angular velocity (rad/rad)
+  using Result = IkResult<Scalar, 2>;
+  static constexpr int kBranches = 2;  ///< bit 0: flipped over (|phi2| > pi/2 side)
+
+  //! FK of Arm 4.
+  struct Pose {
+    Vector3 position;   ///< end-effector point, torso frame, m
+    Vector3 pointing;   ///< unit pointing direction (the end-effector x axis), torso frame
+    Matrix3 rotation;   ///< end-effector orientation in the torso frame (columns: its x, y, z axes)
+  };
+
+  PanTiltArm() = default;
+  //! @param parameters must validate() to kNone (not checked here)
+  explicit PanTiltArm(const Parameters& parameters) noexcept : p_(parameters) {}
+
+  [[nodiscard]] const Parameters& parameters() const noexcept { return p_; }
+
+  //! The pitch axis point (the centre of the reachable sphere), torso frame, m.
+  [[nodiscard]] Vector3 shoulder() const noexcept {
+    return p_.mount_position + p_.shoulder_offset * p_.mount_rotation.col(2);
+  }
+
+  //! End-effector position in the torso frame, m.
+  [[nodiscard]] Vector3 fk(const Vector2& q) const noexcept {
+    return shoulder() + p_.link_length * (p_.mount_rotation * pointing_mount(geometric(q)));
+  }
+
+  //! Position, pointing direction and orientation of the end-effector.
+  [[nodiscard]] Pose fk_pose(const Vector2& q) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Vector2 phi = geometric(q);
+    const Scalar s1 = sin(phi[0]), c1 = cos(phi[0]), s2 = sin(phi[1]), c2 = cos(phi[1]);
+    Matrix3 rm;  // R_z(phi1) R_y(phi2)
+    rm << c1 * c2, -s1, c1 * s2,  //
+        s1 * c2, c1, s1 * s2,     //
+        -s2, Scalar(0), c2;
+    Pose pose;
+    pose.rotation = p_.mount_rotation * rm;
+    pose.pointing = pose.rotation.col(0);
+    pose.position = shoulder() + p_.link_length * pose.pointing;
+    return pose;
+  }
+
+  //! Tip velocity (rows 0-2, m/rad) and angular velocity (rows 3-5, rad/rad) per joint, torso frame.
+  [[nodiscard]] Jacobian jacobian(const Vector2& q) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Vector2 phi = geometric(q);
+    const Scalar s1 = sin(phi[0]), c1 = cos(phi[0]), s2 = sin(phi[1]), c2 = cos(phi[1]);
+    const Scalar l = p_.link_length;
+    Eigen::Matrix<Scalar, 6, 2> jm;
+    jm.col(0) << -l * s1 * c2, l * c1 * c2, Scalar(0), Scalar(0), Scalar(0), Scalar(1);
+    jm.col(1) << -l * c1 * s2, -l * s1 * s2, -l * c2, -s1, c1, Scalar(0);
+    Jacobian jac;
+    jac.template topRows<3>() = p_.mount_rotation * jm.template topRows<3>();
+    jac.template bottomRows<3>() = p_.mount_rotation * jm.template bottomRows<3>();
+    jac.col(0) *= p_.axis_sign[0];
+    jac.col(1) *= p_.axis_sign[1];
+    return jac;
+  }
+
+  //! Joint angles that put the end-effector at `target` (torso frame, m).
+  //! @param current present angles, rad  @param preferred_branch 0, 1 or kClosestBranch
+  [[nodiscard]] Result ik(const Vector3& target, const Vector2& current,
+                          std::uint8_t preferred_branch = kClosestBranch) const noexcept {
+    if (!detail::all_finite(target) || !detail::all_finite(current)) return invalid(current);
+    const Vector3 v = p_.mount_rotation.transpose() * (target - shoulder());
+    const Scalar rho = v.norm();
+    Result out;
+    if (!(rho > Scalar(0))) {  // at the shoulder: every direction is equally near
+      out = ik_direction_mount(pointing_mount(geometric(current)), current, preferred_branch);
+      out.singular = true;
+    } else {
+      out = ik_direction_mount(v / rho, current, preferred_branch);
+    }
+    if (out.status == IkStatus::kJointLimit) {
+      out.error = (fk(out.q) - target).norm();
+      return out;
+    }
+    out.error = std::fabs(rho - p_.link_length);
+    const Scalar tolerance = std::sqrt(std::numeric_limits<Scalar>::epsilon()) * p_.link_length;
+    if (out.error > tolerance) out.status = IkStatus::kUnreachable;
+    return out;
+  }
+
+  //! Joint angles that point the end-effector along `direction` (torso frame; any length > 0).
+  //! `error` is then the angle between the reached and the requested direction, rad.
+  [[nodiscard]] Result ik_direction(const Vector3& direction, const Vector2& current,
+                                    std::uint8_t preferred_branch = kClosestBranch) const noexcept {
+    if (!detail::all_finite(direction) || !detail::all_finite(current) || !(direction.norm() > Scalar(0))) {
+      return invalid(current);
+    }
+    const Vector3 u = p_.mount_rotation.transpose() * direction.normalized();
+    Result out = ik_direction_mount(u, current, preferred_branch);
+    if (out.status == IkStatus::kJointLimit) {
+      const Vector3 reached = pointing_mount(geometric(out.q));
+      out.error = std::atan2(reached.cross(u).norm(), reached.dot(u));
+    }
+    return out;
+  }
+
+  [[nodiscard]] Vector2 geometric(const Vector2& q) const noexcept {
+    return Vector2(p_.axis_sign[0] * q[0] + p_.zero_offset[0], p_.axis_sign[1] * q[1] + p_.zero_offset[1]);
+  }
+
+ private:
+  [[nodiscard]] static Vector3 pointing_mount(const Vector2& phi) noexcept {
+    using std::cos;
+    using std::sin;
+    const Scalar c2 = cos(phi[1]);
+    return Vector3(cos(phi[0]) * c2, sin(phi[0]) * c2, -sin(phi[1]));
+  }
+
+  [[nodiscard]] Result invalid(const Vector2& current) const noexcept {
+    Result out;
+    out.q = detail::clamp_into(detail::all_finite(current) ? current : Vector2::Zero().eval(), p_.angle_min,
+                               p_.angle_max);
+    out.status = IkStatus::kInvalidTarget;
+    out.error = std::numeric_limits<Scalar>::infinity();
+    return out;
+  }
+
+  //! Both branches for the unit direction `u` (mount frame); error is left 0 unless kJointLimit.
+  [[nodiscard]] Result ik_direction_mount(const Vector3& u, const Vector2& current,
+                                          std::uint8_t preferred_branch) const noexcept {
+    using std::atan2;
+    Result out;
+    const Scalar horizontal = std::hypot(u[0], u[1]);
+    const Scalar phi2 = atan2(-u[2], horizontal);
+    Scalar phi1;
+    if (horizontal > std::numeric_limits<Scalar>::epsilon()) {
+      phi1 = atan2(u[1], u[0]);
+    } else {  // pointing along the yaw axis: yaw is free
+      phi1 = geometric(current)[0];
+      out.singular = true;
+    }
+    Vector2 candidate[kBranches];
+    candidate[0] = Vector2(detail::to_joint(phi1, p_.axis_sign[0], p_.zero_offset[0]),
+                           detail::to_joint(phi2, p_.axis_sign[1], p_.zero_offset[1]));
+    candidate[1] = Vector2(detail::to_joint(phi1 + detail::kPi<Scalar>, p_.axis_sign[0], p_.zero_offset[0]),
+                           detail::to_joint(detail::kPi<Scalar> - phi2, p_.axis_sign[1], p_.zero_offset[1]));
+    int best = -1;
+    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
+    for (int b = 0; b < kBranches; ++b) {
+      if (!detail::inside(candidate[b], p_.angle_min, p_.angle_max)) continue;
+      out.feasible_branches = static_cast<std::uint8_t>(out.feasible_branches | (1u << b));
+      const Scalar cost = (candidate[b] - current).squaredNorm();
+      if (b == preferred_branch) {
+        best = b;
+        best_cost = -Scalar(1);
+      } else if (cost < best_cost) {
+        best = b;
+        best_cost = cost;
+      }
+    }
+    if (best >= 0) {
+      out.q = candidate[best];
+      out.branch = static_cast<std::uint8_t>(best);
+      out.status = IkStatus::kOk;
+      return out;
+    }
+    // Neither branch inside the limits: clamp both, keep the direction nearest u.
+    Scalar best_dot = -std::numeric_limits<Scalar>::infinity();
+    for (int b = 0; b < kBranches; ++b) {
+      const Vector2 q = detail::clamp_into(candidate[b], p_.angle_min, p_.angle_max);
+      const Scalar dot = pointing_mount(geometric(q)).dot(u);
+      if (dot > best_dot) {
+        best_dot = dot;
+        best = b;
+        out.q = q;
+      }
+    }
+    out.branch = static_cast<std::uint8_t>(best);
+    out.status = IkStatus::kJointLimit;
+    return out;
+  }
+
+  Parameters p_{};
+};
+
+using PanTiltArmParametersd = PanTiltArmParameters<double>;
+using PanTiltArmParametersf = PanTiltArmParameters<float>;
+using PanTiltArmd = PanTiltArm<double>;
+using PanTiltArmf = PanTiltArm<float>;
+
+}  // namespace arms::kinematics
