@@ -9,7 +9,10 @@
 #include <random>
 #include <vector>
 
+#include "arms/control/psmc.hpp"
+#include "arms/kinematics.hpp"
 #include "arms/qp/rate_qp.hpp"
+#include "arms/robot/joint_controller.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
 #include "support/allocation_counter.hpp"
@@ -71,6 +74,55 @@ TEST(AllocationFree, QpSolve) {
   double sum = 0;
   const long n = count_allocations([&] {
     for (const auto& p : problems) sum += arms::qp::solve(p).phi[0];
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+// PSMC and the whole joint pipeline, with NaN measurements mixed in.
+template <typename Scalar>
+void joint_controller_does_not_allocate() {
+  const arms::robot::JointSpec& spec = arms::robot::arms_joint(arms::robot::Joint::kTheta32);
+  arms::JointControllerConfig<Scalar> c;
+  c.limits = spec.limits.template cast<Scalar>();
+  c.gains = arms::robot::arms_default_gains<Scalar>(spec);
+  arms::JointController<Scalar> joint(c, Scalar(0));
+  ASSERT_EQ(joint.config_error(), arms::JointConfigError::kNone);
+  arms::Psmc<Scalar> psmc(c.gains, c.controller_period(), Scalar(0));
+  std::mt19937_64 rng(arms::test::kSeed + 42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Scalar> theta(200000);
+  for (std::size_t k = 0; k < theta.size(); ++k) {
+    theta[k] = k % 997 == 0 ? std::numeric_limits<Scalar>::quiet_NaN() : static_cast<Scalar>(u(rng));
+  }
+  Scalar sum = 0;
+  const long n = count_allocations([&] {
+    for (std::size_t k = 0; k + 1 < theta.size(); k += 2) {
+      (void)joint.update_reference(static_cast<Scalar>(3 * u(rng)));
+      sum += joint.control(theta[k]).tau + joint.control(theta[k + 1]).tau;
+      sum += psmc.step(theta[k], theta[k + 1]).tau;
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(AllocationFree, JointControllerAndPsmcDouble) { joint_controller_does_not_allocate<double>(); }
+TEST(AllocationFree, JointControllerAndPsmcFloat) { joint_controller_does_not_allocate<float>(); }
+
+// Per-arm inverse and forward kinematics.
+TEST(AllocationFree, LegArmKinematics) {
+  const arms::kinematics::LegArm<double> arm(arms::kinematics::arms_arm2<double>());
+  std::mt19937_64 rng(arms::test::kSeed + 43);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  const Eigen::Vector3d current = Eigen::Vector3d::Zero();
+  double sum = 0;
+  const long n = count_allocations([&] {
+    for (int k = 0; k < 100000; ++k) {
+      const Eigen::Vector3d target(u(rng), u(rng), u(rng));
+      const auto r = arm.ik(target, current);
+      sum += r.q.sum() + arm.fk(r.q).sum();
+    }
   });
   EXPECT_EQ(n, 0);
   EXPECT_TRUE(std::isfinite(sum));
