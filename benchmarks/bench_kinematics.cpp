@@ -235,3 +235,142 @@ BENCHMARK(bm_kdl_lma_pan_tilt);
 #endif
 
 }  // namespace
+
+// ---- Whole-body coordination (whole_body.hpp) ----
+// Cases built from seeded random in-limit angles as in tests/kinematics/test_whole_body.cpp: the
+// ground is the plane through both feet a wheel radius below the wheel centre, the torso pose maps it
+// to z = 0. Direct: torso pose -> all joints. Inverse: Arm 4's FK pose as the target, warm-started
+// `spread` x (2 cm / 0.05 rad torso, 0.3 rad Arm 4) away in the set the contacts allow (range(0) =
+// spread in percent); counters: the fraction reached and the mean Gauss-Newton iterations.
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace {
+namespace wb {
+
+struct Case {
+  kin::TorsoPosed pose, start;
+  kin::GroundContactsd contacts;
+  Eigen::Matrix<double, kin::kArmJointCount, 1> q, start_q;
+  kin::EndEffectorTargetd target;
+};
+
+kin::TorsoPosed to_pose(const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+  kin::TorsoPosed p;
+  p.x = t.x();
+  p.y = t.y();
+  p.height = t.z();
+  p.pitch = -std::asin(r(2, 0));
+  p.yaw = std::atan2(r(1, 0), r(0, 0));
+  p.roll = std::atan2(r(2, 1), r(2, 2));
+  return p;
+}
+
+std::vector<Case> cases(double spread) {
+  const kin::WholeBodyd body;
+  const auto& p = body.parameters();
+  std::mt19937_64 rng(77);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  std::vector<Case> out;
+  while (out.size() < 1024) {
+    Case c;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const int i = static_cast<int>(j);
+      c.q[i] = u(p.arm1.angle_min[j], p.arm1.angle_max[j]);
+      c.q[3 + i] = u(p.arm2.angle_min[j], p.arm2.angle_max[j]);
+      c.q[6 + i] = u(p.arm3.angle_min[j], p.arm3.angle_max[j]);
+    }
+    c.q[9] = u(p.arm4.angle_min[0], p.arm4.angle_max[0]);
+    c.q[10] = u(p.arm4.angle_min[1], p.arm4.angle_max[1]);
+    const double r = p.arm1.wheel_radius;
+    const Eigen::Vector3d centre = body.arm1().fk(c.q.segment<3>(0)).position;
+    const Eigen::Vector3d f2 = body.arm2().fk(c.q.segment<3>(3)), f3 = body.arm3().fk(c.q.segment<3>(6));
+    if ((f3 - f2).norm() < 0.05) continue;
+    const Eigen::Vector3d e = (f3 - f2).normalized(), d = centre - f2, v = d - d.dot(e) * e;
+    if (v.norm() < 1.5 * r) continue;
+    const Eigen::Vector3d a = v.normalized(), b = e.cross(a);
+    const double ca = r / v.norm(), sa = std::sqrt(1 - ca * ca);
+    const Eigen::Vector3d n1 = ca * a + sa * b, n2 = ca * a - sa * b;
+    const Eigen::Vector3d n = n1.z() > n2.z() ? n1 : n2;
+    if (n.z() < 0.5) continue;
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(u(-3, 3), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                                Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    Eigen::Vector3d t(u(-2, 2), u(-2, 2), 0);
+    t.z() = -(rot * f2).z();
+    c.pose = to_pose(rot, t);
+    c.contacts.foot2 = rot * f2 + t;
+    c.contacts.foot3 = rot * f3 + t;
+    c.contacts.wheel = rot * centre + t - r * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d f = rot * body.arm1().fk_pose(c.q.segment<3>(0)).rolling;
+    if (std::hypot(f.x(), f.y()) < 0.1) continue;
+    c.contacts.wheel_heading = std::atan2(f.y(), f.x());
+    const auto ee = body.end_effector(c.pose, c.q.segment<2>(9));
+    c.target = {ee.position, ee.pointing};
+    const Eigen::Matrix3d rs = rot * Eigen::AngleAxisd(u(-0.05, 0.05) * spread, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    c.start = to_pose(rs, t + rot * Eigen::Vector3d(u(-0.02, 0.02) * spread, 0, u(-0.02, 0.02) * spread));
+    c.start_q = c.q;
+    c.start_q[9] += u(-0.3, 0.3) * spread;
+    c.start_q[10] += u(-0.3, 0.3) * spread;
+    if (body.torso_ik(c.start, c.contacts, c.start_q).status != kin::IkStatus::kOk) continue;
+    out.push_back(c);
+  }
+  return out;
+}
+
+template <typename S>
+kin::TorsoPose<S> cast(const kin::TorsoPosed& p) {
+  return {static_cast<S>(p.x), static_cast<S>(p.y), static_cast<S>(p.height),
+          static_cast<S>(p.yaw), static_cast<S>(p.pitch), static_cast<S>(p.roll)};
+}
+template <typename S>
+kin::GroundContacts<S> cast(const kin::GroundContactsd& c) {
+  return {c.wheel.cast<S>(), static_cast<S>(c.wheel_heading), c.foot2.cast<S>(), c.foot3.cast<S>()};
+}
+
+}  // namespace wb
+
+template <typename S>
+void bm_whole_body_torso_ik(benchmark::State& state) {
+  const kin::WholeBody<S> body(kin::arms_whole_body<S>());
+  const auto cs = wb::cases(1.0);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& c = cs[i % cs.size()];
+    auto r = body.torso_ik(wb::cast<S>(c.pose), wb::cast<S>(c.contacts), c.start_q.template cast<S>());
+    benchmark::DoNotOptimize(r);
+    ++i;
+  }
+}
+template <typename S>
+void bm_whole_body_solve(benchmark::State& state) {
+  const kin::WholeBody<S> body(kin::arms_whole_body<S>());
+  const auto cs = wb::cases(static_cast<double>(state.range(0)) / 100.0);
+  struct Input {
+    kin::TorsoPose<S> start;
+    kin::GroundContacts<S> contacts;
+    Eigen::Matrix<S, kin::kArmJointCount, 1> start_q;
+    kin::EndEffectorTarget<S> target;
+  };
+  std::vector<Input> in;
+  for (const auto& c : cs) {
+    in.push_back({wb::cast<S>(c.start), wb::cast<S>(c.contacts), c.start_q.template cast<S>(),
+                  {c.target.position.template cast<S>(), c.target.pointing.template cast<S>()}});
+  }
+  std::size_t i = 0, reached = 0, iterations = 0;
+  for (auto _ : state) {
+    const auto& c = in[i % in.size()];
+    auto r = body.solve(c.contacts, c.target, c.start, c.start_q);
+    benchmark::DoNotOptimize(r);
+    reached += r.status == kin::WholeBodyStatus::kOk ? 1 : 0;
+    iterations += r.iterations;
+    ++i;
+  }
+  state.counters["reached"] = static_cast<double>(reached) / static_cast<double>(i ? i : 1);
+  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(i ? i : 1);
+}
+ARMS_BENCH_BOTH(bm_whole_body_torso_ik);
+BENCHMARK_TEMPLATE(bm_whole_body_solve, double)->Arg(10)->Arg(100);
+BENCHMARK_TEMPLATE(bm_whole_body_solve, float)->Arg(10)->Arg(100);
+
+}  // namespace

@@ -10,3 +10,4 @@
 #include "arms/kinematics/pan_tilt_arm.hpp"
 #include "arms/kinematics/planar_two_link.hpp"
 #include "arms/kinematics/wheel_arm.hpp"
+#include "arms/kinematics/whole_body.hpp"

@@ -1,0 +1,600 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! Whole-body coordination of the four ARMS arms (issue 4, section 3): the
+//! torso pose that puts Arm 4's end-effector at a pose in the ground frame
+//! while Arms 1-3 keep their ground contacts, and the direct problem the motion
+//! generator uses to stand, raise and lower the torso (torso pose -> alpha_i of
+//! Arms 1-3 in the torso frame -> joint angles). See docs/kinematics.md.
+//!
+//! ## Frames and model
+//! Ground frame G: flat ground z = 0, z up. Torso pose (x, y, height, yaw, pitch, roll):
+//! @code
+//!   p_G = t + R p_B,   t = (x, y, height),   R = R_z(yaw) R_y(pitch) R_x(roll)
+//! @endcode
+//! Contacts of Arms 1-3 are given in G: the wheel's contact point and heading
+//! (azimuth of its rolling direction on the ground), the two feet. Arm 1's IK
+//! target is the wheel centre = contact + wheel_radius z_G (the zero-camber
+//! model: exact while the axle is horizontal; with a camber angle gamma the
+//! real lowest rim point lies r sin(gamma) sideways and r (1 - cos gamma) up).
+//! The heading fixes theta13: the rolling direction f is perpendicular to the
+//! steering axis w and lies in the vertical plane through the heading h, so
+//! f = +-(z_G x h) x w (closed form, see torso_ik()).
+//!
+//! ## Inverse problem: bounded damped Gauss-Newton
+//! Arm 4's end-effector pose depends only on the torso pose and theta41,
+//! theta42; Arms 1-3 follow the torso in closed form (torso_ik()). So the
+//! unknowns are v = (x, y, height, yaw, pitch, roll, theta41, theta42) (8) and
+//! the residual r is 6-dimensional: position (3), the pointing error in the
+//! plane orthogonal to the current pointing (2), and Arm 1's wheel centre off
+//! its arm's plane (1: Arm 1 places the centre in a plane of the torso only, so
+//! the contacts leave the torso 5 DOF, not 6). Each iteration takes the
+//! weighted minimum-norm damped step dv = W J^T (J W J^T + lambda I)^-1 r
+//! (a 6x6 LDLT on the analytic Jacobian), then moves the torso along Arm 1's
+//! plane normal onto that plane (closed form), with theta41/42 clamped to their
+//! limits (a joint at its limit and pushed outwards is frozen for the step),
+//! and accepts the first of 1, 1/2, ..., 2^-max_halvings times the step whose
+//! residual is smaller and whose torso pose Arms 1-3 still reach (torso_ik()
+//! kOk); if none is, once more with the torso's weights x 1e-2 (a step made
+//! mostly of Arm 4); if that fails too it stops (kClosest). The iterate is the
+//! warm start's nearest solution in the weighted metric, not a global optimum:
+//! the leg workspaces and joint limits are only checked, not modelled in the
+//! step, so a path blocked by one ends in kClosest (about 2 % of reachable
+//! targets from a start 2 mm / 0.005 rad away, 11 % from 2 cm / 0.05 rad; tests).
+//! Bound: at most max_iterations x 2 x (max_halvings + 1) torso_ik() calls and
+//! max_iterations x 6 6x6 LDLTs (defaults 20 and 3: 160 torso_ik()s, about
+//! 0.1 ms); a reached target takes 3-4 iterations (4.5-4.9 us, 3.0-3.2 us float).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/leg_arm.hpp"
+#include "arms/kinematics/pan_tilt_arm.hpp"
+#include "arms/kinematics/wheel_arm.hpp"
+
+namespace arms::kinematics {
+
+//! Number of placing/pointing joints of the four arms (theta11..theta42; the wheel theta_w is not one).
+inline constexpr int kArmJointCount = 11;
+
+//! The torso pose in the ground frame (flat ground z = 0, z up). R = R_z(yaw) R_y(pitch) R_x(roll).
+template <typename Scalar = double>
+struct TorsoPose {
+  Scalar x = Scalar(0);        ///< torso origin, ground frame, m
+  Scalar y = Scalar(0);        ///< torso origin, ground frame, m
+  Scalar height = Scalar(0);   ///< torso origin above the ground, m
+  Scalar yaw = Scalar(0);      ///< rad
+  Scalar pitch = Scalar(0);    ///< rad (positive: nose down)
+  Scalar roll = Scalar(0);     ///< rad (positive: left side up)
+
+  [[nodiscard]] Eigen::Matrix<Scalar, 3, 1> translation() const noexcept { return {x, y, height}; }
+  //! R_z(yaw) R_y(pitch) R_x(roll): torso axes in the ground frame.
+  [[nodiscard]] Eigen::Matrix<Scalar, 3, 3> rotation() const noexcept {
+    using std::cos;
+    using std::sin;
+    const Scalar cy = cos(yaw), sy = sin(yaw), cp = cos(pitch), sp = sin(pitch), cr = cos(roll), sr = sin(roll);
+    Eigen::Matrix<Scalar, 3, 3> r;
+    r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+        -sp, cp * sr, cp * cr;
+    return r;
+  }
+  [[nodiscard]] bool finite() const noexcept {
+    return std::isfinite(x) && std::isfinite(y) && std::isfinite(height) && std::isfinite(yaw) &&
+           std::isfinite(pitch) && std::isfinite(roll);
+  }
+};
+
+//! Where Arms 1-3 touch the ground, ground frame.
+template <typename Scalar = double>
+struct GroundContacts {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  Vector3 wheel = Vector3::Zero();  ///< Arm 1's wheel contact point, m (its centre is a wheel radius above)
+  Scalar wheel_heading = Scalar(0);  ///< azimuth of the wheel's rolling direction on the ground, from x_G to y_G, rad
+  Vector3 foot2 = Vector3::Zero();  ///< Arm 2's foot, m
+  Vector3 foot3 = Vector3::Zero();  ///< Arm 3's foot, m
+};
+
+//! Arm 4's desired end-effector pose, ground frame (5 constraints).
+template <typename Scalar = double>
+struct EndEffectorTarget {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  Vector3 position = Vector3::Zero();  ///< end-effector point, m
+  Vector3 pointing = Vector3::UnitX();  ///< pointing direction (any length > 0)
+};
+
+//! The four arms' parameters (torso frame). arms_whole_body() gives the ARMS defaults.
+template <typename Scalar = double>
+struct WholeBodyParameters {
+  WheelArmParameters<Scalar> arm1{};
+  LegArmParameters<Scalar> arm2{};
+  LegArmParameters<Scalar> arm3{};
+  PanTiltArmParameters<Scalar> arm4{};
+
+  //! The first error of the four arms' validate(), kNone if all are valid.
+  [[nodiscard]] GeometryError validate() const noexcept {
+    if (const GeometryError e = arm1.validate(); e != GeometryError::kNone) return e;
+    if (const GeometryError e = arm2.validate(); e != GeometryError::kNone) return e;
+    if (const GeometryError e = arm3.validate(); e != GeometryError::kNone) return e;
+    return arm4.validate();
+  }
+
+  template <typename Other>
+  [[nodiscard]] WholeBodyParameters<Other> cast() const noexcept {
+    return {arm1.template cast<Other>(), arm2.template cast<Other>(), arm3.template cast<Other>(),
+            arm4.template cast<Other>()};
+  }
+};
+
+//! The ARMS defaults (arms_arm1()..arms_arm4()).
+template <typename Scalar = double>
+[[nodiscard]] WholeBodyParameters<Scalar> arms_whole_body() noexcept {
+  return {arms_arm1<Scalar>(), arms_arm2<Scalar>(), arms_arm3<Scalar>(), arms_arm4<Scalar>()};
+}
+
+//! Why WholeBodySettings were rejected.
+enum class WholeBodySettingsError : std::uint8_t {
+  kNone = 0,             ///< valid
+  kIterationsInvalid,    ///< max_iterations outside [1, 100] or max_halvings outside [0, 10]
+  kNotFinite,            ///< a tolerance, the damping or a weight is NaN or infinite
+  kNegative,             ///< a tolerance or the damping is <= 0, or a weight < 0
+};
+
+//! Bounds and weights of WholeBody::solve().
+template <typename Scalar = double>
+struct WholeBodySettings {
+  int max_iterations = 20;  ///< Gauss-Newton iterations, at most (each: up to 6 6x6 solves)
+  int max_halvings = 3;     ///< step halvings per attempt (2 per iteration), at most (each: one torso_ik())
+  //! Reached when the end-effector is this close, m (default: 1e-10, or 100 eps in float).
+  Scalar position_tolerance = std::numeric_limits<Scalar>::epsilon() * Scalar(100) > Scalar(1e-10)
+                                  ? std::numeric_limits<Scalar>::epsilon() * Scalar(100)
+                                  : Scalar(1e-10);
+  Scalar angle_tolerance = position_tolerance;  ///< ... and its pointing this close, rad
+  Scalar damping = Scalar(1e-9);  ///< lambda of the damped step, m^2 (keeps J W J^T invertible)
+  //! Metric of the minimum-norm step, per unknown (x, y, height in m^2/m^2; yaw, pitch, roll, theta41,
+  //! theta42 in rad^2): larger moves that unknown more. 0 freezes it (e.g. yaw, to keep the heading).
+  std::array<Scalar, 8> weights{{Scalar(0.001), Scalar(0.001), Scalar(0.001), Scalar(0.01), Scalar(0.01), Scalar(0.01),
+                                 Scalar(1), Scalar(1)}};
+
+  [[nodiscard]] WholeBodySettingsError validate() const noexcept {
+    if (max_iterations < 1 || max_iterations > 100 || max_halvings < 0 || max_halvings > 10) {
+      return WholeBodySettingsError::kIterationsInvalid;
+    }
+    if (!std::isfinite(position_tolerance) || !std::isfinite(angle_tolerance) || !std::isfinite(damping)) {
+      return WholeBodySettingsError::kNotFinite;
+    }
+    if (!(position_tolerance > Scalar(0)) || !(angle_tolerance > Scalar(0)) || !(damping > Scalar(0))) {
+      return WholeBodySettingsError::kNegative;
+    }
+    for (const Scalar w : weights) {
+      if (!std::isfinite(w)) return WholeBodySettingsError::kNotFinite;
+      if (!(w >= Scalar(0))) return WholeBodySettingsError::kNegative;
+    }
+    return WholeBodySettingsError::kNone;
+  }
+};
+
+//! Outcome of WholeBody::solve(). The angles are always finite and inside the joint limits.
+enum class WholeBodyStatus : std::uint8_t {
+  kOk = 0,               ///< the end-effector pose is reached (within the tolerances), all contacts held
+  kClosest,              ///< not reached within the bound: the best pose found, all contacts held;
+                         ///< position_error / pointing_error say how far off
+  kContactsUnreachable,  ///< the start pose already violates a contact (and no step repaired it): see contact_error
+  kInvalidInput,         ///< a NaN/infinite input or a zero pointing direction: the start is returned
+};
+
+[[nodiscard]] constexpr const char* to_string(WholeBodyStatus status) noexcept {
+  switch (status) {
+    case WholeBodyStatus::kOk: return "ok";
+    case WholeBodyStatus::kClosest: return "closest";
+    case WholeBodyStatus::kContactsUnreachable: return "contacts_unreachable";
+    case WholeBodyStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+//! The direct problem's answer: joint angles of Arms 1-3 for a torso pose (Arm 4's are passed through).
+template <typename Scalar = double>
+struct PostureResult {
+  Eigen::Matrix<Scalar, kArmJointCount, 1> q =
+      Eigen::Matrix<Scalar, kArmJointCount, 1>::Zero();  ///< theta11..theta42 (robot::Joint order), rad, in limits
+  std::array<IkStatus, 3> arm_status{{IkStatus::kOk, IkStatus::kOk, IkStatus::kOk}};  ///< Arms 1, 2, 3
+  IkStatus status = IkStatus::kOk;  ///< the worst of arm_status (kOk < kUnreachable < kJointLimit < kInvalidTarget)
+  bool singular = false;            ///< an arm's IK was singular (a joint kept at its current value)
+  Scalar contact_error = Scalar(0);  ///< largest distance of a wheel centre / foot from its target, m
+  Scalar heading_error = Scalar(0);  ///< |achieved - target| wheel heading on the ground, rad
+};
+
+//! The inverse problem's answer.
+template <typename Scalar = double>
+struct WholeBodyResult {
+  TorsoPose<Scalar> pose{};  ///< torso pose, ground frame
+  Eigen::Matrix<Scalar, kArmJointCount, 1> q =
+      Eigen::Matrix<Scalar, kArmJointCount, 1>::Zero();  ///< theta11..theta42, rad, inside the limits
+  WholeBodyStatus status = WholeBodyStatus::kOk;
+  std::array<IkStatus, 3> arm_status{{IkStatus::kOk, IkStatus::kOk, IkStatus::kOk}};  ///< Arms 1-3 at `pose`
+  Scalar position_error = Scalar(0);  ///< end-effector distance from the target, m
+  Scalar pointing_error = Scalar(0);  ///< angle between the reached and the desired pointing, rad
+  Scalar contact_error = Scalar(0);   ///< as PostureResult::contact_error, m
+  Scalar heading_error = Scalar(0);   ///< as PostureResult::heading_error, rad
+  std::uint8_t iterations = 0;        ///< Gauss-Newton iterations used
+};
+
+//! Whole-body kinematics of ARMS: direct (torso pose -> joints) and inverse (Arm 4 pose -> torso + joints).
+template <typename Scalar = double>
+class WholeBody {
+ public:
+  using Parameters = WholeBodyParameters<Scalar>;
+  using Settings = WholeBodySettings<Scalar>;
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Joints = Eigen::Matrix<Scalar, kArmJointCount, 1>;
+  using Pose = TorsoPose<Scalar>;
+  using Contacts = GroundContacts<Scalar>;
+  using Target = EndEffectorTarget<Scalar>;
+  using Posture = PostureResult<Scalar>;
+  using Result = WholeBodyResult<Scalar>;
+
+  //! Arm 4's end-effector in the ground frame.
+  struct EndEffector {
+    Vector3 position;  ///< m
+    Vector3 pointing;  ///< unit
+  };
+
+  WholeBody() : WholeBody(arms_whole_body<Scalar>()) {}
+  //! @param parameters and @param settings must validate() to kNone (not checked here)
+  explicit WholeBody(const Parameters& parameters, const Settings& settings = Settings{}) noexcept
+      : p_(parameters), s_(settings), arm1_(p_.arm1), arm2_(p_.arm2), arm3_(p_.arm3), arm4_(p_.arm4) {}
+
+  [[nodiscard]] const Parameters& parameters() const noexcept { return p_; }
+  [[nodiscard]] const Settings& settings() const noexcept { return s_; }
+  [[nodiscard]] const WheelArm<Scalar>& arm1() const noexcept { return arm1_; }
+  [[nodiscard]] const LegArm<Scalar>& arm2() const noexcept { return arm2_; }
+  [[nodiscard]] const LegArm<Scalar>& arm3() const noexcept { return arm3_; }
+  [[nodiscard]] const PanTiltArm<Scalar>& arm4() const noexcept { return arm4_; }
+
+  //! Arm 4's end-effector in the ground frame for torso pose `pose` and theta41, theta42 `q4`.
+  [[nodiscard]] EndEffector end_effector(const Pose& pose, const Vector2& q4) const noexcept {
+    const Matrix3 r = pose.rotation();
+    const typename PanTiltArm<Scalar>::Pose ee = arm4_.fk_pose(q4);
+    return {pose.translation() + r * ee.position, r * ee.pointing};
+  }
+
+  //! The direct problem: the joint angles of Arms 1-3 that keep `contacts` with the torso at `pose`.
+  //! The alpha_i (IK targets in the torso frame) are R^T (c - t), the wheel's with its centre a radius
+  //! above the contact; then each arm's closed-form IK. Arm 4's angles are copied from `current`.
+  //! @param current the present angles, rad: the branch tie-breaker (closest branch)
+  //! @note Cost: three closed-form IKs and one atan2 (the wheel heading).
+  [[nodiscard]] Posture torso_ik(const Pose& pose, const Contacts& contacts, const Joints& current) const noexcept {
+    Posture out;
+    out.q = current;
+    if (!pose.finite() || !detail::all_finite(contacts.wheel) || !std::isfinite(contacts.wheel_heading) ||
+        !detail::all_finite(contacts.foot2) || !detail::all_finite(contacts.foot3) || !detail::all_finite(current)) {
+      out.q = clamp_all(detail::all_finite(current) ? current : Joints::Zero().eval());
+      out.arm_status = {IkStatus::kInvalidTarget, IkStatus::kInvalidTarget, IkStatus::kInvalidTarget};
+      out.status = IkStatus::kInvalidTarget;
+      out.contact_error = std::numeric_limits<Scalar>::infinity();
+      out.heading_error = std::numeric_limits<Scalar>::infinity();
+      return out;
+    }
+    const Matrix3 r = pose.rotation();
+    const Matrix3 rt = r.transpose();
+    const Vector3 t = pose.translation();
+    const Vector3 up_b = rt.col(2);  // z_G in the torso frame
+    // Arm 1: the centre, then the heading in closed form from the steering axis.
+    const Vector3 centre_b = rt * (contacts.wheel - t) + p_.arm1.wheel_radius * up_b;
+    const Matrix3& rm = p_.arm1.mount_rotation;
+    const Vector3 h_g(std::cos(contacts.wheel_heading), std::sin(contacts.wheel_heading), Scalar(0));
+    const Vector3 h_m = rm.transpose() * (rt * h_g);
+    const Vector3 m_m = rm.transpose() * up_b.cross(rt * h_g);  // normal of the vertical plane through h
+    // First pass with the heading of f for the current steering axis (the centre does not depend on it).
+    const Vector3 q1_now = current.template segment<3>(0);
+    const Scalar s_now = arm1_.geometric(q1_now)[0] + arm1_.geometric(q1_now)[1];
+    const Scalar heading_guess = rolling_heading(m_m, h_m, s_now);
+    typename WheelArm<Scalar>::Result r1 = arm1_.ik({centre_b, heading_guess}, q1_now);
+    // Exact phi3 for the steering axis reached: f = +-(m x w), f_M = (c3 cs, s3, -c3 ss).
+    bool heading_exact = false;
+    {
+      const Vector3 phi = arm1_.geometric(r1.q);
+      const Scalar s = phi[0] + phi[1];
+      const Scalar ss = std::sin(s), cs = std::cos(s);
+      const Vector3 w(ss, Scalar(0), cs);
+      Vector3 f = m_m.cross(w);
+      if (f.dot(h_m) < Scalar(0)) f = -f;
+      if (f.norm() > std::numeric_limits<Scalar>::epsilon() && r1.status != IkStatus::kInvalidTarget) {
+        const Scalar phi3 = std::atan2(f[1], f[0] * cs - f[2] * ss);
+        const Scalar q3 = detail::to_joint(phi3, p_.arm1.axis_sign[2], p_.arm1.zero_offset[2]);
+        const Scalar q3c = detail::clamp(q3, p_.arm1.angle_min[2], p_.arm1.angle_max[2]);
+        r1.q[2] = q3c;
+        heading_exact = q3c == q3;
+        if (q3c != q3 && r1.status == IkStatus::kOk) r1.status = IkStatus::kJointLimit;
+      } else {
+        r1.singular = true;
+      }
+    }
+    const typename LegArm<Scalar>::Result r2 =
+        arm2_.ik(rt * (contacts.foot2 - t), current.template segment<3>(3).eval());
+    const typename LegArm<Scalar>::Result r3 =
+        arm3_.ik(rt * (contacts.foot3 - t), current.template segment<3>(6).eval());
+    out.q.template segment<3>(0) = r1.q;
+    out.q.template segment<3>(3) = r2.q;
+    out.q.template segment<3>(6) = r3.q;
+    out.q.template segment<2>(9) =
+        detail::clamp_into(current.template segment<2>(9).eval(), p_.arm4.angle_min, p_.arm4.angle_max);
+    out.arm_status = {r1.status, r2.status, r3.status};
+    out.status = worst(worst(r1.status, r2.status), r3.status);
+    out.singular = r1.singular || r2.singular || r3.singular;
+    out.contact_error = std::fmax(std::fmax(r1.error, r2.error), r3.error);
+    // The constructed f reaches the heading exactly (to rounding) unless clamped or singular.
+    out.heading_error = heading_exact ? Scalar(0) : std::fabs(ground_heading(r, r1.q, contacts.wheel_heading));
+    if (out.status == IkStatus::kOk && out.heading_error > std::sqrt(std::numeric_limits<Scalar>::epsilon())) {
+      out.status = IkStatus::kUnreachable;  // the singular steering axis: heading not reachable
+      out.arm_status[0] = IkStatus::kUnreachable;
+    }
+    return out;
+  }
+
+  //! The inverse problem: a torso pose and all joint angles that put Arm 4's end-effector at `target`
+  //! while Arms 1-3 keep `contacts`; else the closest pose found within the bound (header comment).
+  //! @param start_pose, @param start_q the warm start (the present pose and angles); Arms 1-3 should reach
+  //!        their contacts from `start_pose` (else kContactsUnreachable unless a step repairs it)
+  //! @note Cost: at most max_iterations x 2 x (max_halvings + 1) torso_ik() calls plus 6 6x6 LDLTs per
+  //!       iteration (header comment).
+  [[nodiscard]] Result solve(const Contacts& contacts, const Target& target, const Pose& start_pose,
+                             const Joints& start_q) const noexcept {
+    Result out;
+    out.pose = start_pose;
+    const Scalar pointing_norm = target.pointing.norm();
+    if (!detail::all_finite(target.position) || !detail::all_finite(target.pointing) ||
+        !(pointing_norm > Scalar(0)) || !start_pose.finite() || !detail::all_finite(start_q)) {
+      out.q = clamp_all(detail::all_finite(start_q) ? start_q : Joints::Zero().eval());
+      out.status = WholeBodyStatus::kInvalidInput;
+      out.position_error = out.pointing_error = std::numeric_limits<Scalar>::infinity();
+      out.contact_error = out.heading_error = std::numeric_limits<Scalar>::infinity();
+      return out;
+    }
+    const Vector3 u_des = target.pointing / pointing_norm;
+    const Vector3 centre_g = contacts.wheel + p_.arm1.wheel_radius * Vector3::UnitZ();
+    if (!detail::all_finite(contacts.wheel) || !std::isfinite(contacts.wheel_heading) ||
+        !detail::all_finite(contacts.foot2) || !detail::all_finite(contacts.foot3)) {
+      out.q = clamp_all(start_q);
+      out.status = WholeBodyStatus::kInvalidInput;
+      out.position_error = out.pointing_error = std::numeric_limits<Scalar>::infinity();
+      out.contact_error = out.heading_error = std::numeric_limits<Scalar>::infinity();
+      return out;
+    }
+    Pose pose = onto_wheel_plane(start_pose, centre_g);
+    Posture posture = torso_ik(pose, contacts, start_q);
+    Vector2 q4 = posture.q.template segment<2>(9);
+    Residual res = residual(pose, q4, target.position, u_des, centre_g);
+    bool contacts_ok = posture.status == IkStatus::kOk;
+    Scalar worst_contact = posture.contact_error;
+    int it = 0;
+    for (; it < s_.max_iterations; ++it) {
+      if (converged(res)) break;
+      bool accepted = false;
+      // Attempt 0: the weighted step. Attempt 1 (only when every scaled step broke a contact or did not
+      // descend): the torso's weights x 1e-2, a step made mostly of Arm 4, which moves the legs less.
+      for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
+        std::array<Scalar, 8> w = s_.weights;
+        if (attempt == 1) {
+          for (std::size_t k = 0; k < 6; ++k) w[k] *= Scalar(0.01);
+        }
+        Vec8 dv = step(res, w);
+        // Freeze theta41/42 at a limit the step pushes past (at most two re-solves).
+        for (int j = 0; j < 2; ++j) {
+          const auto k = static_cast<std::size_t>(j);
+          const Scalar next = q4[j] + dv[6 + j];
+          if ((next > p_.arm4.angle_max[k] && q4[j] >= p_.arm4.angle_max[k]) ||
+              (next < p_.arm4.angle_min[k] && q4[j] <= p_.arm4.angle_min[k])) {
+            w[6 + k] = Scalar(0);
+            dv = step(res, w);
+          }
+        }
+        Scalar scale = Scalar(1);
+        for (int h = 0; h <= s_.max_halvings; ++h, scale *= Scalar(0.5)) {
+          const Pose trial_pose = onto_wheel_plane(apply(pose, dv, scale), centre_g);
+          const Vector2 trial_q4 = detail::clamp_into(Vector2(q4 + scale * dv.template tail<2>()), p_.arm4.angle_min,
+                                                      p_.arm4.angle_max);
+          const Residual trial = residual(trial_pose, trial_q4, target.position, u_des, centre_g);
+          if (!(trial.cost < res.cost)) continue;
+          Joints seed = posture.q;
+          seed.template segment<2>(9) = trial_q4;
+          const Posture trial_posture = torso_ik(trial_pose, contacts, seed);
+          const bool ok = trial_posture.status == IkStatus::kOk;
+          // Keep the contacts: only poses Arms 1-3 reach (or, from a bad start, no worse ones: no arm that
+          // reached stops reaching, the worst error does not grow).
+          bool no_worse = !contacts_ok && trial_posture.contact_error <= worst_contact;
+          for (std::size_t a = 0; a < 3; ++a) {
+            if (posture.arm_status[a] == IkStatus::kOk && trial_posture.arm_status[a] != IkStatus::kOk) no_worse = false;
+          }
+          if (!(ok || no_worse)) continue;
+          pose = trial_pose;
+          q4 = trial_q4;
+          res = trial;
+          posture = trial_posture;
+          contacts_ok = ok;
+          worst_contact = trial_posture.contact_error;
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) break;
+    }
+    out.pose = pose;
+    out.q = posture.q;
+    out.q.template segment<2>(9) = q4;
+    out.arm_status = posture.arm_status;
+    out.iterations = static_cast<std::uint8_t>(it);
+    out.position_error = res.position_error;
+    out.pointing_error = res.pointing_error;
+    out.contact_error = posture.contact_error;
+    out.heading_error = posture.heading_error;
+    out.status = !contacts_ok ? WholeBodyStatus::kContactsUnreachable
+                              : (converged(res) ? WholeBodyStatus::kOk : WholeBodyStatus::kClosest);
+    return out;
+  }
+
+ private:
+  using Vec8 = Eigen::Matrix<Scalar, 8, 1>;
+  using Vec6 = Eigen::Matrix<Scalar, 6, 1>;
+  using Jac = Eigen::Matrix<Scalar, 6, 8>;
+
+  struct Residual {
+    Vec6 r;               // position (3), pointing in the tangent plane (2), Arm 1's plane (1)
+    Jac jac;              // d(EE position, tangent pointing)/dv
+    Scalar position_error;
+    Scalar pointing_error;
+    Scalar plane_error;   // |r[5]|, m
+    Scalar cost;          // |r|^2
+  };
+
+  [[nodiscard]] static IkStatus worst(IkStatus a, IkStatus b) noexcept { return a > b ? a : b; }
+
+  [[nodiscard]] Joints clamp_all(const Joints& q) const noexcept {
+    Joints out = q;
+    out.template segment<3>(0) = detail::clamp_into(q.template segment<3>(0).eval(), p_.arm1.angle_min, p_.arm1.angle_max);
+    out.template segment<3>(3) = detail::clamp_into(q.template segment<3>(3).eval(), p_.arm2.angle_min, p_.arm2.angle_max);
+    out.template segment<3>(6) = detail::clamp_into(q.template segment<3>(6).eval(), p_.arm3.angle_min, p_.arm3.angle_max);
+    out.template segment<2>(9) = detail::clamp_into(q.template segment<2>(9).eval(), p_.arm4.angle_min, p_.arm4.angle_max);
+    return out;
+  }
+
+  //! Mount-frame heading of the rolling direction f = +-(m x w) for shank angle s (w = (sin s, 0, cos s)).
+  [[nodiscard]] static Scalar rolling_heading(const Vector3& m_m, const Vector3& h_m, Scalar s) noexcept {
+    const Vector3 w(std::sin(s), Scalar(0), std::cos(s));
+    Vector3 f = m_m.cross(w);
+    if (f.dot(h_m) < Scalar(0)) f = -f;
+    return std::atan2(f[1], f[0]);
+  }
+
+  //! Achieved minus target wheel heading on the ground, wrapped, rad.
+  [[nodiscard]] Scalar ground_heading(const Matrix3& r, const Vector3& q1, Scalar heading) const noexcept {
+    const Vector3 f = r * arm1_.fk_pose(q1).rolling;
+    if (!(std::hypot(f[0], f[1]) > std::numeric_limits<Scalar>::epsilon())) {
+      return std::numeric_limits<Scalar>::infinity();
+    }
+    return detail::wrap_angle(std::atan2(f[1], f[0]) - heading);
+  }
+
+  [[nodiscard]] bool converged(const Residual& res) const noexcept {
+    return res.position_error <= s_.position_tolerance && res.pointing_error <= s_.angle_tolerance &&
+           res.plane_error <= s_.position_tolerance;
+  }
+
+  [[nodiscard]] static Pose apply(const Pose& pose, const Vec8& dv, Scalar scale) noexcept {
+    Pose out = pose;
+    out.x += scale * dv[0];
+    out.y += scale * dv[1];
+    out.height += scale * dv[2];
+    out.yaw = detail::wrap_angle(out.yaw + scale * dv[3]);
+    out.pitch = detail::wrap_angle(out.pitch + scale * dv[4]);
+    out.roll = detail::wrap_angle(out.roll + scale * dv[5]);
+    return out;
+  }
+
+  //! Residual and its analytic Jacobian. ZYX angular velocities: yaw about z_G, pitch about R_z y,
+  //! roll about R_z R_y x; d(R v)/d angle = omega x (R v).
+  //! `pose` moved along Arm 1's plane normal so that the wheel centre `centre_g` (ground frame) lies in
+  //! that plane: exact in one step (the move changes row 5 of the residual one to one, R is unchanged).
+  [[nodiscard]] Pose onto_wheel_plane(const Pose& pose, const Vector3& centre_g) const noexcept {
+    const Vector3 n_g = pose.rotation() * p_.arm1.mount_rotation.col(1);
+    const Scalar off = p_.arm1.lateral_offset - n_g.dot(centre_g - pose.translation()) +
+                       p_.arm1.mount_rotation.col(1).dot(p_.arm1.mount_position);
+    Pose out = pose;
+    out.x -= off * n_g[0];
+    out.y -= off * n_g[1];
+    out.height -= off * n_g[2];
+    return out;
+  }
+
+  //! Row 5: lateral_offset - n . (R^T (c - t) - mount_position), n = Arm 1's plane normal (y_M), c the
+  //! wheel centre in G; d(R^T v)/d angle = -R^T (omega x v).
+  [[nodiscard]] Residual residual(const Pose& pose, const Vector2& q4, const Vector3& p_des, const Vector3& u_des,
+                                  const Vector3& centre_g) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Matrix3 r = pose.rotation();
+    const typename PanTiltArm<Scalar>::Pose ee = arm4_.fk_pose(q4);
+    const typename PanTiltArm<Scalar>::Jacobian j4 = arm4_.jacobian(q4);
+    const Vector3 rp = r * ee.position;
+    const Vector3 u = r * ee.pointing;
+    const Vector3 p = pose.translation() + rp;
+    // Tangent basis of the pointing: e1, e2 orthonormal, both orthogonal to u.
+    const Vector3 e1 = (std::fabs(u[0]) < Scalar(0.9) ? Vector3::UnitX() : Vector3::UnitY()).cross(u).normalized();
+    const Vector3 e2 = u.cross(e1);
+    Residual out;
+    const Vector3 dp = p_des - p;
+    out.r.template head<3>() = dp;
+    out.r[3] = e1.dot(u_des);
+    out.r[4] = e2.dot(u_des);
+    const Scalar cy = cos(pose.yaw), sy = sin(pose.yaw), cp = cos(pose.pitch), sp = sin(pose.pitch);
+    const Vector3 omega[3] = {Vector3::UnitZ(), Vector3(-sy, cy, Scalar(0)), Vector3(cy * cp, sy * cp, -sp)};
+    out.jac.template block<3, 3>(0, 0).setIdentity();
+    out.jac.template block<2, 3>(3, 0).setZero();
+    const Vector3 n_g = r * p_.arm1.mount_rotation.col(1);
+    const Vector3 lever = centre_g - pose.translation();
+    out.r[5] = p_.arm1.lateral_offset - n_g.dot(lever) + p_.arm1.mount_rotation.col(1).dot(p_.arm1.mount_position);
+    out.jac.template block<1, 3>(5, 0) = -n_g.transpose();  // d(n . centre_B)/dv: r = target - value
+    out.jac.template block<1, 2>(5, 6).setZero();
+    for (int k = 0; k < 3; ++k) {
+      out.jac(5, 3 + k) = -n_g.dot(omega[k].cross(lever));
+      out.jac.template block<3, 1>(0, 3 + k) = omega[k].cross(rp);
+      const Vector3 du = omega[k].cross(u);
+      out.jac(3, 3 + k) = e1.dot(du);
+      out.jac(4, 3 + k) = e2.dot(du);
+    }
+    for (int j = 0; j < 2; ++j) {
+      out.jac.template block<3, 1>(0, 6 + j) = r * j4.template block<3, 1>(0, j);
+      const Vector3 du = r * Vector3(j4.template block<3, 1>(3, j)).cross(ee.pointing);
+      out.jac(3, 6 + j) = e1.dot(du);
+      out.jac(4, 6 + j) = e2.dot(du);
+    }
+    out.position_error = dp.norm();
+    out.pointing_error = std::atan2(u.cross(u_des).norm(), u.dot(u_des));
+    out.plane_error = std::fabs(out.r[5]);
+    out.cost = dp.squaredNorm() + (u_des - u).squaredNorm() + out.r[5] * out.r[5];
+    return out;
+  }
+
+  //! dv = W J^T (J W J^T + lambda I)^-1 r.
+  [[nodiscard]] Vec8 step(const Residual& res, const std::array<Scalar, 8>& w) const noexcept {
+    Jac jw = res.jac;
+    for (int i = 0; i < 8; ++i) jw.col(i) *= w[static_cast<std::size_t>(i)];
+    Eigen::Matrix<Scalar, 6, 6> a = jw * res.jac.transpose();
+    a.diagonal().array() += s_.damping;
+    const Vec6 y = a.ldlt().solve(res.r);
+    return jw.transpose() * y;
+  }
+
+  Parameters p_;
+  Settings s_;
+  WheelArm<Scalar> arm1_;
+  LegArm<Scalar> arm2_;
+  LegArm<Scalar> arm3_;
+  PanTiltArm<Scalar> arm4_;
+};
+
+using TorsoPosed = TorsoPose<double>;
+using TorsoPosef = TorsoPose<float>;
+using GroundContactsd = GroundContacts<double>;
+using GroundContactsf = GroundContacts<float>;
+using EndEffectorTargetd = EndEffectorTarget<double>;
+using EndEffectorTargetf = EndEffectorTarget<float>;
+using WholeBodyParametersd = WholeBodyParameters<double>;
+using WholeBodyParametersf = WholeBodyParameters<float>;
+using WholeBodySettingsd = WholeBodySettings<double>;
+using WholeBodySettingsf = WholeBodySettings<float>;
+using WholeBodyd = WholeBody<double>;
+using WholeBodyf = WholeBody<float>;
+
+}  // namespace arms::kinematics
