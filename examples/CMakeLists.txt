@@ -1,3 +1,4 @@
+add_subdirectory(quickstart)
 add_subdirectory(replay)
 add_subdirectory(exp1_joint_control)
 add_subdirectory(modes)
