@@ -4,6 +4,7 @@
 #pragma once
 
 #include "arms/control.hpp"
+#include "arms/io.hpp"
 #include "arms/kinematics.hpp"
 #include "arms/qp.hpp"
 #include "arms/robot.hpp"

@@ -5,3 +5,4 @@
 
 #include "arms/robot/arms_joints.hpp"
 #include "arms/robot/joint_controller.hpp"
+#include "arms/robot/tricycle.hpp"
