@@ -172,5 +172,32 @@ template <typename Scalar, int N, std::size_t M>
   return out;
 }
 
+//! The checks every arm's parameters share: the mount rotation, and per joint
+//! the zero offset, the axis sign and the limits. `Params` is one of the
+//! *ArmParameters structs (same member names).
+template <typename Params>
+[[nodiscard]] inline GeometryError check_mount_and_joints(const Params& p) noexcept {
+  if (const GeometryError e = check_rotation(p.mount_rotation); e != GeometryError::kNone) return e;
+  for (std::size_t j = 0; j < p.zero_offset.size(); ++j) {
+    if (!std::isfinite(p.zero_offset[j])) return GeometryError::kNotFinite;
+    if (const GeometryError e = check_sign(p.axis_sign[j]); e != GeometryError::kNone) return e;
+    if (const GeometryError e = check_range(p.angle_min[j], p.angle_max[j]); e != GeometryError::kNone) return e;
+  }
+  return GeometryError::kNone;
+}
+
+//! Copies the members every arm's parameters share into another scalar type.
+template <typename Other, typename In, typename Out>
+inline void cast_mount_and_joints(const In& in, Out& out) noexcept {
+  out.mount_position = in.mount_position.template cast<Other>();
+  out.mount_rotation = in.mount_rotation.template cast<Other>();
+  for (std::size_t j = 0; j < in.zero_offset.size(); ++j) {
+    out.axis_sign[j] = static_cast<Other>(in.axis_sign[j]);
+    out.zero_offset[j] = static_cast<Other>(in.zero_offset[j]);
+    out.angle_min[j] = static_cast<Other>(in.angle_min[j]);
+    out.angle_max[j] = static_cast<Other>(in.angle_max[j]);
+  }
+}
+
 }  // namespace detail
 }  // namespace arms::kinematics

@@ -68,32 +68,17 @@ struct LegArmParameters {
       return GeometryError::kNotFinite;
     }
     if (!(thigh > Scalar(0)) || !(shank > Scalar(0))) return GeometryError::kLengthNotPositive;
-    if (const GeometryError e = detail::check_rotation(mount_rotation); e != GeometryError::kNone) return e;
-    for (std::size_t j = 0; j < 3; ++j) {
-      if (!std::isfinite(zero_offset[j])) return GeometryError::kNotFinite;
-      if (const GeometryError e = detail::check_sign(axis_sign[j]); e != GeometryError::kNone) return e;
-      if (const GeometryError e = detail::check_range(angle_min[j], angle_max[j]); e != GeometryError::kNone) {
-        return e;
-      }
-    }
-    return GeometryError::kNone;
+    return detail::check_mount_and_joints(*this);
   }
 
   //! The same parameters in another scalar type.
   template <typename Other>
   [[nodiscard]] LegArmParameters<Other> cast() const noexcept {
     LegArmParameters<Other> out;
-    out.mount_position = mount_position.template cast<Other>();
-    out.mount_rotation = mount_rotation.template cast<Other>();
+    detail::cast_mount_and_joints<Other>(*this, out);
     out.hip_offset = static_cast<Other>(hip_offset);
     out.thigh = static_cast<Other>(thigh);
     out.shank = static_cast<Other>(shank);
-    for (std::size_t j = 0; j < 3; ++j) {
-      out.axis_sign[j] = static_cast<Other>(axis_sign[j]);
-      out.zero_offset[j] = static_cast<Other>(zero_offset[j]);
-      out.angle_min[j] = static_cast<Other>(angle_min[j]);
-      out.angle_max[j] = static_cast<Other>(angle_max[j]);
-    }
     return out;
   }
 };

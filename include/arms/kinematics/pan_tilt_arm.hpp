@@ -58,30 +58,15 @@ struct PanTiltArmParameters {
     }
     if (!std::isfinite(shoulder_offset) || !std::isfinite(link_length)) return GeometryError::kNotFinite;
     if (!(link_length > Scalar(0))) return GeometryError::kLengthNotPositive;
-    if (const GeometryError e = detail::check_rotation(mount_rotation); e != GeometryError::kNone) return e;
-    for (std::size_t j = 0; j < 2; ++j) {
-      if (!std::isfinite(zero_offset[j])) return GeometryError::kNotFinite;
-      if (const GeometryError e = detail::check_sign(axis_sign[j]); e != GeometryError::kNone) return e;
-      if (const GeometryError e = detail::check_range(angle_min[j], angle_max[j]); e != GeometryError::kNone) {
-        return e;
-      }
-    }
-    return GeometryError::kNone;
+    return detail::check_mount_and_joints(*this);
   }
 
   template <typename Other>
   [[nodiscard]] PanTiltArmParameters<Other> cast() const noexcept {
     PanTiltArmParameters<Other> out;
-    out.mount_position = mount_position.template cast<Other>();
-    out.mount_rotation = mount_rotation.template cast<Other>();
+    detail::cast_mount_and_joints<Other>(*this, out);
     out.shoulder_offset = static_cast<Other>(shoulder_offset);
     out.link_length = static_cast<Other>(link_length);
-    for (std::size_t j = 0; j < 2; ++j) {
-      out.axis_sign[j] = static_cast<Other>(axis_sign[j]);
-      out.zero_offset[j] = static_cast<Other>(zero_offset[j]);
-      out.angle_min[j] = static_cast<Other>(angle_min[j]);
-      out.angle_max[j] = static_cast<Other>(angle_max[j]);
-    }
     return out;
   }
 };
