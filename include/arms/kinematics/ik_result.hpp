@@ -199,5 +199,30 @@ inline void cast_mount_and_joints(const In& in, Out& out) noexcept {
   }
 }
 
+//! The branch an IK returns when some branch is inside the limits: the
+//! preferred one if it is, else the one nearest `current` (squared joint
+//! distance); -1 when none is. Sets bit b of `feasible` for every branch b
+//! inside the limits.
+template <typename Vector, typename Limits>
+[[nodiscard]] inline int choose_branch(const Vector* candidate, int count, const Limits& lo, const Limits& hi,
+                                       const Vector& current, std::uint8_t preferred,
+                                       std::uint8_t& feasible) noexcept {
+  int best = -1;
+  auto best_cost = std::numeric_limits<typename Vector::Scalar>::infinity();
+  for (int b = 0; b < count; ++b) {
+    if (!inside(candidate[b], lo, hi)) continue;
+    feasible = static_cast<std::uint8_t>(feasible | (1u << b));
+    const auto cost = (candidate[b] - current).squaredNorm();
+    if (b == preferred) {
+      best = b;
+      best_cost = -1;  // nothing beats the preferred branch; keep marking the others' bits
+    } else if (cost < best_cost) {
+      best = b;
+      best_cost = cost;
+    }
+  }
+  return best;
+}
+
 }  // namespace detail
 }  // namespace arms::kinematics

@@ -226,20 +226,8 @@ class LegArm {
       }
     }
     // Feasible branches, then the choice.
-    int best = -1;
-    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
-    for (int b = 0; b < kBranches; ++b) {
-      if (!detail::inside(candidate[b], p_.angle_min, p_.angle_max)) continue;
-      out.feasible_branches = static_cast<std::uint8_t>(out.feasible_branches | (1u << b));
-      const Scalar cost = (candidate[b] - current).squaredNorm();
-      if (b == preferred_branch) {
-        best = b;
-        best_cost = -Scalar(1);
-      } else if (cost < best_cost) {
-        best = b;
-        best_cost = cost;
-      }
-    }
+    int best = detail::choose_branch(candidate, kBranches, p_.angle_min, p_.angle_max, current, preferred_branch,
+                                     out.feasible_branches);
     out.singular = singular;
     if (best >= 0) {
       out.q = candidate[best];
@@ -250,7 +238,7 @@ class LegArm {
       return out;
     }
     // No branch inside the limits: clamp each and keep the one whose foot is nearest the target.
-    best_cost = std::numeric_limits<Scalar>::infinity();
+    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
     for (int b = 0; b < kBranches; ++b) {
       const Vector3 q = detail::clamp_into(candidate[b], p_.angle_min, p_.angle_max);
       const Scalar error = (fk(q) - target).norm();

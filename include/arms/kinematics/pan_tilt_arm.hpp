@@ -221,20 +221,8 @@ class PanTiltArm {
                            detail::to_joint(phi2, p_.axis_sign[1], p_.zero_offset[1]));
     candidate[1] = Vector2(detail::to_joint(phi1 + detail::kPi<Scalar>, p_.axis_sign[0], p_.zero_offset[0]),
                            detail::to_joint(detail::kPi<Scalar> - phi2, p_.axis_sign[1], p_.zero_offset[1]));
-    int best = -1;
-    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
-    for (int b = 0; b < kBranches; ++b) {
-      if (!detail::inside(candidate[b], p_.angle_min, p_.angle_max)) continue;
-      out.feasible_branches = static_cast<std::uint8_t>(out.feasible_branches | (1u << b));
-      const Scalar cost = (candidate[b] - current).squaredNorm();
-      if (b == preferred_branch) {
-        best = b;
-        best_cost = -Scalar(1);
-      } else if (cost < best_cost) {
-        best = b;
-        best_cost = cost;
-      }
-    }
+    int best = detail::choose_branch(candidate, kBranches, p_.angle_min, p_.angle_max, current, preferred_branch,
+                                     out.feasible_branches);
     if (best >= 0) {
       out.q = candidate[best];
       out.branch = static_cast<std::uint8_t>(best);

@@ -226,20 +226,8 @@ class WheelArm {
     out.singular = singular;
     const Vector3 reached_mount(planar.x, p_.lateral_offset, planar.z);
     const bool projected = planar.projected || std::fabs(pm[1] - p_.lateral_offset) > tolerance;
-    int best = -1;
-    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
-    for (int b = 0; b < kBranches; ++b) {
-      if (!detail::inside(candidate[b], p_.angle_min, p_.angle_max)) continue;
-      out.feasible_branches = static_cast<std::uint8_t>(out.feasible_branches | (1u << b));
-      const Scalar cost = (candidate[b] - current).squaredNorm();
-      if (b == preferred_branch) {
-        best = b;
-        best_cost = -Scalar(1);
-      } else if (cost < best_cost) {
-        best = b;
-        best_cost = cost;
-      }
-    }
+    int best = detail::choose_branch(candidate, kBranches, p_.angle_min, p_.angle_max, current, preferred_branch,
+                                     out.feasible_branches);
     if (best >= 0) {
       out.q = candidate[best];
       out.branch = static_cast<std::uint8_t>(best);
@@ -252,6 +240,7 @@ class WheelArm {
       return out;
     }
     // No branch inside the limits: clamp each, keep the nearest centre (then the nearest heading).
+    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
     Scalar best_heading = std::numeric_limits<Scalar>::infinity();
     for (int b = 0; b < kBranches; ++b) {
       const Vector3 q = detail::clamp_into(candidate[b], p_.angle_min, p_.angle_max);
