@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! Whole-body coordination of the four ARMS arms (issue 4, section 3): the
+//! Whole-body coordination of the four ARMS arms: the
 //! torso pose that puts Arm 4's end-effector at a pose in the ground frame
 //! while Arms 1-3 keep their ground contacts, and the direct problem the motion
 //! generator uses to stand, raise and lower the torso (torso pose -> alpha_i of
@@ -68,6 +68,7 @@
 
 #include "arms/kinematics/arms_geometry.hpp"
 #include "arms/kinematics/arctan2.hpp"
+#include "arms/kinematics/detail/bordered_ldlt.hpp"
 #include "arms/kinematics/ik_result.hpp"
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
@@ -91,6 +92,12 @@ struct TorsoPose {
   [[nodiscard]] Eigen::Matrix<Scalar, 3, 1> translation() const noexcept { return {x, y, height}; }
   //! R_z(yaw) R_y(pitch) R_x(roll): torso axes in the ground frame.
   [[nodiscard]] Eigen::Matrix<Scalar, 3, 3> rotation() const noexcept {
+    Eigen::Matrix<Scalar, 3, 1> pitch_axis;
+    return rotation(pitch_axis);
+  }
+  //! rotation() and, from the same sin/cos of the yaw, the pitch axis R_z(yaw) y_G = (-sin yaw, cos yaw, 0)
+  //! (the axis the pitch turns about, in the ground frame; the whole-body Jacobians use it).
+  [[nodiscard]] Eigen::Matrix<Scalar, 3, 3> rotation(Eigen::Matrix<Scalar, 3, 1>& pitch_axis) const noexcept {
     using std::cos;
     using std::sin;
     const Scalar cy = cos(yaw), sy = sin(yaw), cp = cos(pitch), sp = sin(pitch), cr = cos(roll), sr = sin(roll);
@@ -98,6 +105,7 @@ struct TorsoPose {
     r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
         sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
         -sp, cp * sr, cp * cr;
+    pitch_axis = {-sy, cy, Scalar(0)};
     return r;
   }
   [[nodiscard]] bool finite() const noexcept {
@@ -160,6 +168,17 @@ enum class WholeBodySettingsError : std::uint8_t {
   kNotFinite,            ///< a tolerance, the damping or a weight is NaN or infinite
   kNegative,             ///< a tolerance or the damping is <= 0, or a weight < 0
 };
+
+//! A short English description of `error`.
+[[nodiscard]] constexpr const char* to_string(WholeBodySettingsError error) noexcept {
+  switch (error) {
+    case WholeBodySettingsError::kNone: return "valid";
+    case WholeBodySettingsError::kIterationsInvalid: return "max_iterations must be in [1, 100] and max_halvings in [0, 10]";
+    case WholeBodySettingsError::kNotFinite: return "a tolerance, the damping or a weight is NaN or infinite";
+    case WholeBodySettingsError::kNegative: return "tolerances and the damping must be > 0, weights >= 0";
+  }
+  return "unknown error";
+}
 
 //! Bounds and weights of WholeBody::solve().
 template <typename Scalar = double>
@@ -305,7 +324,9 @@ class WholeBody {
     out.pose = start_pose;
     const Scalar pointing_norm = target.pointing.norm();
     if (!detail::all_finite(target.position) || !detail::all_finite(target.pointing) ||
-        !(pointing_norm > Scalar(0)) || !start_pose.finite() || !detail::all_finite(start_q)) {
+        !(pointing_norm > Scalar(0)) || !start_pose.finite() || !detail::all_finite(start_q) ||
+        !finite(contacts)) {
+      // The start, clamped into the limits (zeros for NaN angles), with infinite errors.
       out.q = clamp_all(detail::all_finite(start_q) ? start_q : Joints::Zero().eval());
       out.status = WholeBodyStatus::kInvalidInput;
       out.position_error = out.pointing_error = std::numeric_limits<Scalar>::infinity();
@@ -314,18 +335,10 @@ class WholeBody {
     }
     const Vector3 u_des = target.pointing / pointing_norm;
     const Vector3 centre_g = contacts.wheel + p_.arm1.wheel_radius * Vector3::UnitZ();
-    if (!detail::all_finite(contacts.wheel) || !std::isfinite(contacts.wheel_heading) ||
-        !detail::all_finite(contacts.foot2) || !detail::all_finite(contacts.foot3)) {
-      out.q = clamp_all(start_q);
-      out.status = WholeBodyStatus::kInvalidInput;
-      out.position_error = out.pointing_error = std::numeric_limits<Scalar>::infinity();
-      out.contact_error = out.heading_error = std::numeric_limits<Scalar>::infinity();
-      return out;
-    }
     // The per-solve constants and the rotation's trig are computed once and carried with the iterate.
     const Vector3 h_g(std::cos(contacts.wheel_heading), std::sin(contacts.wheel_heading), Scalar(0));
     Vector3 pitch_axis;  // R_z(yaw) y_G of `pose`
-    Matrix3 rot = rotation(start_pose, pitch_axis);  // of `pose` (onto_wheel_plane() moves the origin only)
+    Matrix3 rot = start_pose.rotation(pitch_axis);  // of `pose` (onto_wheel_plane() moves the origin only)
     Pose pose = onto_wheel_plane(start_pose, rot, centre_g);
     ShankTrig shank;  // of posture.q
     Posture posture = torso_ik_rotated(pose, rot, contacts, h_g, start_q, shank);
@@ -364,7 +377,7 @@ class WholeBody {
         for (int h = 0; h <= s_.max_halvings; ++h) {
           const Pose moved = apply(pose, dv, scale);
           Vector3 trial_pitch_axis;
-          const Matrix3 trial_rot = rotation(moved, trial_pitch_axis);
+          const Matrix3 trial_rot = moved.rotation(trial_pitch_axis);
           const Pose trial_pose = onto_wheel_plane(moved, trial_rot, centre_g);
           const Vector2 trial_q4 = detail::clamp_into(Vector2(q4 + scale * dv.template tail<2>()), p_.arm4.angle_min,
                                                       p_.arm4.angle_max);
@@ -453,19 +466,9 @@ class WholeBody {
 
   [[nodiscard]] static IkStatus worst(IkStatus a, IkStatus b) noexcept { return a > b ? a : b; }
 
-  //! pose.rotation() (the same expression, so the same numbers) and, from the same sin/cos of the yaw,
-  //! the pitch joint's axis R_z(yaw) y_G = (-sin yaw, cos yaw, 0) the Jacobians use.
-  [[nodiscard]] static Matrix3 rotation(const Pose& pose, Vector3& pitch_axis) noexcept {
-    using std::cos;
-    using std::sin;
-    const Scalar cy = cos(pose.yaw), sy = sin(pose.yaw), cp = cos(pose.pitch), sp = sin(pose.pitch),
-                 cr = cos(pose.roll), sr = sin(pose.roll);
-    Matrix3 r;
-    r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
-        -sp, cp * sr, cp * cr;
-    pitch_axis = Vector3(-sy, cy, Scalar(0));
-    return r;
+  [[nodiscard]] static bool finite(const Contacts& c) noexcept {
+    return detail::all_finite(c.wheel) && std::isfinite(c.wheel_heading) && detail::all_finite(c.foot2) &&
+           detail::all_finite(c.foot3);
   }
 
   //! sin and cos of Arm 1's shank angle s = phi11 + phi12 for the angles `for_q1` (theta11, theta12).
@@ -483,8 +486,7 @@ class WholeBody {
                                          ShankTrig& shank) const noexcept {
     Posture out;
     out.q = current;
-    if (!pose.finite() || !detail::all_finite(contacts.wheel) || !std::isfinite(contacts.wheel_heading) ||
-        !detail::all_finite(contacts.foot2) || !detail::all_finite(contacts.foot3) || !detail::all_finite(current)) {
+    if (!pose.finite() || !finite(contacts) || !detail::all_finite(current)) {
       out.q = clamp_all(detail::all_finite(current) ? current : Joints::Zero().eval());
       out.arm_status = {IkStatus::kInvalidTarget, IkStatus::kInvalidTarget, IkStatus::kInvalidTarget};
       out.status = IkStatus::kInvalidTarget;
@@ -766,115 +768,34 @@ class WholeBody {
     return out;
   }
 
-  //! L D L^T of the damped normal matrix a = J W J^T + lambda I (symmetric positive definite for
-  //! lambda > 0), grown one bordered row at a time: without pivoting, fixed size (at most 6 + 3 rows), no
-  //! heap, one division per row and no sqrt (Eigen's pivoting LDLT of a fixed 6x6 runs its blocked
-  //! dynamic-size kernels: slower at this size). Row n only needs rows < n, so the step projection's
-  //! rows extend the factorisation of the 6x6 step instead of refactoring a 9x9 system.
-  struct Ldlt {
-    static constexpr int kMax = 9;
-    Eigen::Matrix<Scalar, kMax, kMax> l;  // strict lower triangle: L
-    Scalar d[kMax];
-    Scalar inv_d[kMax];
-    int n = 0;
-  };
-
-  //! Appends row n = f.n of `a` (a(n, j) for j <= n; the diagonal with the damping):
-  //! l_nj d_j = a_nj - sum_{k<j} (l_nk d_k) l_jk, d_n = a_nn - sum_{j<n} (l_nj d_j) l_nj.
-  //! A pivot that rounding drives to <= lambda/2 (a row W-weighted to nothing) is set to lambda, its value
-  //! in exact arithmetic at least, so the answer stays finite.
-  void ldlt_append(Ldlt& f, const Eigen::Matrix<Scalar, 1, Ldlt::kMax>& a) const noexcept {
-    const int n = f.n;
-    Scalar w[Ldlt::kMax];  // w_j = l_nj d_j
-    Scalar dn = a[n];
-    for (int j = 0; j < n; ++j) {
-      Scalar v = a[j];
-      for (int k = 0; k < j; ++k) v -= w[k] * f.l(j, k);
-      w[j] = v;
-      const Scalar lnj = v * f.inv_d[j];
-      f.l(n, j) = lnj;
-      dn -= v * lnj;
-    }
-    f.d[n] = dn > Scalar(0.5) * s_.damping ? dn : s_.damping;
-    f.inv_d[n] = Scalar(1) / f.d[n];
-    f.n = n + 1;
-  }
-
-  //! The first 6 rows at once (fixed size: the compiler unrolls it), column by column:
-  //! w_k = l_jk d_k, d_j = a_jj - sum_k w_k l_jk, l_ij = (a_ij - sum_k l_ik w_k) / d_j (k < j), the
-  //! same L D L^T as six ldlt_append() calls. `a` includes the damping; its lower triangle is read.
-  void ldlt_factor6(Ldlt& f, const Eigen::Matrix<Scalar, 6, 6>& a) const noexcept {
-    Scalar w[6];
-    for (int j = 0; j < 6; ++j) {
-      Scalar dj = a(j, j);
-      for (int k = 0; k < j; ++k) {
-        w[k] = f.l(j, k) * f.d[k];
-        dj -= w[k] * f.l(j, k);
-      }
-      f.d[j] = dj > Scalar(0.5) * s_.damping ? dj : s_.damping;
-      f.inv_d[j] = Scalar(1) / f.d[j];
-      for (int i = j + 1; i < 6; ++i) {
-        Scalar v = a(i, j);
-        for (int k = 0; k < j; ++k) v -= f.l(i, k) * w[k];
-        f.l(i, j) = v * f.inv_d[j];
-      }
-    }
-    f.n = 6;
-  }
-
-  //! y = a^-1 b for the 6 rows of ldlt_factor6() (fixed size).
-  [[nodiscard]] static Vec6 ldlt_solve6(const Ldlt& f, Vec6 b) noexcept {
-    for (int i = 0; i < 6; ++i) {  // L z = b
-      for (int k = 0; k < i; ++k) b[i] -= f.l(i, k) * b[k];
-    }
-    for (int i = 0; i < 6; ++i) b[i] *= f.inv_d[i];  // D y = z
-    for (int i = 5; i >= 0; --i) {                    // L^T x = y
-      for (int k = i + 1; k < 6; ++k) b[i] -= f.l(k, i) * b[k];
-    }
-    return b;
-  }
-
-  //! y = a^-1 b for the f.n rows factorised (entries of b beyond them are ignored and returned as 0).
-  [[nodiscard]] static Eigen::Matrix<Scalar, Ldlt::kMax, 1> ldlt_solve(const Ldlt& f,
-                                                                       Eigen::Matrix<Scalar, Ldlt::kMax, 1> b) noexcept {
-    const int n = f.n;
-    for (int i = n; i < Ldlt::kMax; ++i) b[i] = Scalar(0);
-    for (int i = 0; i < n; ++i) {  // L z = b
-      for (int k = 0; k < i; ++k) b[i] -= f.l(i, k) * b[k];
-    }
-    for (int i = 0; i < n; ++i) b[i] *= f.inv_d[i];  // D y = z
-    for (int i = n - 1; i >= 0; --i) {             // L^T x = y
-      for (int k = i + 1; k < n; ++k) b[i] -= f.l(k, i) * b[k];
-    }
-    return b;
-  }
-
   //! dv = W J^T (J W J^T + lambda I)^-1 r; then the constraints the step would cross (to within their
   //! margin) are added as rows held at that margin and the step is solved again: at most 3 passes and 3
-  //! rows (the first found), each row a bordered extension of the 6x6 factorisation (ldlt_append()), so
+  //! rows (the first found), each row a bordered extension of the 6x6 factorisation (BorderedLdlt::append()), so
   //! at most one 9x9 L D L^T in all. The constrained step is the weighted minimum-norm step that also
   //! stops each such arm just inside its reach or joint range instead of beyond it, where the line search
   //! could only halve it (the cause of most kClosest answers before).
   [[nodiscard]] Vec8 step(const Residual& res, const std::array<Scalar, 8>& w, const Constraints& c) const noexcept {
-    using Row9 = Eigen::Matrix<Scalar, 1, Ldlt::kMax>;
-    Eigen::Matrix<Scalar, Ldlt::kMax, 8> jc, jcw;  // rows >= f.n: jc unused, jcw zero (y is 0 there)
+    using Ldlt = detail::BorderedLdlt<Scalar, 9>;  // the 6 residual rows and at most 3 constraint rows
+    constexpr int kMax = Ldlt::kMax;
+    Eigen::Matrix<Scalar, kMax, 8> jc, jcw;  // rows >= f.size(): jc unused, jcw zero (y is 0 there)
     jc.template topRows<6>() = res.jac;
     jcw.template topRows<6>() = res.jac;
-    jcw.template bottomRows<Ldlt::kMax - 6>().setZero();
+    jcw.template bottomRows<kMax - 6>().setZero();
     for (int i = 0; i < 8; ++i) jcw.col(i).template head<6>() *= w[static_cast<std::size_t>(i)];
     Eigen::Matrix<Scalar, 6, 6> a = jcw.template topRows<6>().lazyProduct(res.jac.transpose());
     a.diagonal().array() += s_.damping;
-    Ldlt f;
-    ldlt_factor6(f, a);
-    Vec8 dv = jcw.template topRows<6>().transpose().lazyProduct(ldlt_solve6(f, res.r));
+    // SPD for lambda > 0 with every eigenvalue >= lambda: the pivot floor (bordered_ldlt.hpp).
+    Ldlt f(s_.damping);
+    f.factor(a);
+    Vec8 dv = jcw.template topRows<6>().transpose().lazyProduct(f.solve(res.r));
     if (c.count == 0) return dv;
-    Eigen::Matrix<Scalar, Ldlt::kMax, 1> rc;
+    Eigen::Matrix<Scalar, kMax, 1> rc;
     rc.template head<6>() = res.r;
-    Eigen::Matrix<Scalar, Ldlt::kMax, 1> y;
+    Eigen::Matrix<Scalar, kMax, 1> y;
     std::uint32_t used = 0;
-    for (int pass = 0; pass < 3 && f.n < Ldlt::kMax; ++pass) {
-      const int before = f.n;
-      for (int k = 0; k < c.count && f.n < Ldlt::kMax; ++k) {
+    for (int pass = 0; pass < 3 && f.size() < kMax; ++pass) {
+      const int before = f.size();
+      for (int k = 0; k < c.count && f.size() < kMax; ++k) {
         if (((used >> k) & 1) != 0) continue;
         const Scalar predicted = c.value[k] + c.rows.row(k).dot(dv);
         Scalar target;
@@ -886,17 +807,17 @@ class WholeBody {
           continue;
         }
         used |= 1u << k;
-        const int n = f.n;
+        const int n = f.size();
         jc.row(n) = c.rows.row(k);
         for (int i = 0; i < 8; ++i) jcw(n, i) = c.rows(k, i) * w[static_cast<std::size_t>(i)];
         rc[n] = target - c.value[k];
-        Row9 row;
+        typename Ldlt::Row row;
         for (int j = 0; j <= n; ++j) row[j] = jcw.row(n).dot(jc.row(j));
         row[n] += s_.damping;
-        ldlt_append(f, row);
+        f.append(row);
       }
-      if (f.n == before) break;
-      y = ldlt_solve(f, rc);
+      if (f.size() == before) break;
+      y = f.solve(rc);
       dv = jcw.transpose().lazyProduct(y);
     }
     return dv;
