@@ -15,6 +15,8 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <set>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -336,6 +338,21 @@ TEST(WholeBody, SettingsValidate) {
   s = {};
   s.damping = std::numeric_limits<double>::infinity();
   EXPECT_EQ(s.validate(), kin::WholeBodySettingsError::kNotFinite);
+}
+
+TEST(WholeBody, EveryStatusAndErrorHasAName) {
+  using E = kin::WholeBodySettingsError;
+  const E errors[] = {E::kNone, E::kIterationsInvalid, E::kNotFinite, E::kNegative};
+  std::set<std::string> names;
+  for (const E e : errors) names.insert(kin::to_string(e));
+  EXPECT_EQ(names.size(), 4u);
+  EXPECT_EQ(names.count("unknown error"), 0u);
+  EXPECT_STREQ(kin::to_string(static_cast<E>(200)), "unknown error");
+  using S = kin::WholeBodyStatus;
+  const S statuses[] = {S::kOk, S::kClosest, S::kContactsUnreachable, S::kInvalidInput};
+  std::set<std::string> status_names;
+  for (const S st : statuses) status_names.insert(kin::to_string(st));
+  EXPECT_EQ(status_names.size(), 4u);
 }
 
 }  // namespace
