@@ -5,7 +5,8 @@
 #pragma once
 
 #include "arms/kinematics/arms_geometry.hpp"
-#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/geometry_error.hpp"
+#include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
 #include "arms/kinematics/planar_two_link.hpp"

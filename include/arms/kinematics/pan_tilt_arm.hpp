@@ -28,12 +28,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "arms/kinematics/arctan2.hpp"
-#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/detail/joint_angles.hpp"
+#include "arms/kinematics/detail/joint_range.hpp"
+#include "arms/kinematics/geometry_error.hpp"
+#include "arms/kinematics/ik_status.hpp"
 
 namespace arms::kinematics {
 
@@ -229,17 +233,12 @@ class PanTiltArm {
       out.status = IkStatus::kOk;
       return out;
     }
-    // Neither branch inside the limits: clamp both, keep the direction nearest u.
-    Scalar best_dot = -std::numeric_limits<Scalar>::infinity();
-    for (int b = 0; b < kBranches; ++b) {
-      const Vector2 q = detail::clamp_into(candidate[b], p_.angle_min, p_.angle_max);
-      const Scalar dot = pointing_mount(geometric(q)).dot(u);
-      if (dot > best_dot) {
-        best_dot = dot;
-        best = b;
-        out.q = q;
-      }
-    }
+    // Neither branch inside the limits: clamp both, keep the direction nearest u (largest cosine).
+    std::pair<Scalar, Scalar> cost;
+    best = detail::nearest_clamped(
+        candidate, kBranches, p_.angle_min, p_.angle_max,
+        [&](const Vector2& q) { return std::pair<Scalar, Scalar>(-pointing_mount(geometric(q)).dot(u), Scalar(0)); },
+        out.q, cost);
     out.branch = static_cast<std::uint8_t>(best);
     out.status = IkStatus::kJointLimit;
     return out;

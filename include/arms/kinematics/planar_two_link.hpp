@@ -22,7 +22,8 @@
 #include <limits>
 
 #include "arms/kinematics/arctan2.hpp"
-#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/detail/joint_angles.hpp"
+#include "arms/kinematics/detail/joint_range.hpp"
 
 namespace arms::kinematics::detail {
 

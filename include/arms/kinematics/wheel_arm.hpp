@@ -39,7 +39,10 @@
 #include <Eigen/Core>
 
 #include "arms/kinematics/arctan2.hpp"
-#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/detail/joint_angles.hpp"
+#include "arms/kinematics/detail/joint_range.hpp"
+#include "arms/kinematics/geometry_error.hpp"
+#include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/planar_two_link.hpp"
 
 namespace arms::kinematics {

@@ -41,7 +41,7 @@
 #include <Eigen/Core>
 
 #include "arms/kinematics/arms_geometry.hpp"
-#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/whole_body.hpp"
 #include "arms/motion/scenario.hpp"
 #include "arms/robot/arms_joints.hpp"

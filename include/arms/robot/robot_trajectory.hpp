@@ -32,7 +32,7 @@
 
 #include <Eigen/Core>
 
-#include "arms/kinematics/ik_result.hpp"
+#include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
 #include "arms/kinematics/wheel_arm.hpp"
