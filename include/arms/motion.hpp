@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! Umbrella header of the motion/ area (issue 5, section 2): scenarios as data
-//! (CSV keyframes, monotone C1 interpolation into robot::RobotCommand) and the
-//! generators of the paper's configurations. See docs/motion.md.
+//! Umbrella header of the motion/ area: scenarios as data (keyframes), their CSV form, their
+//! real-time interpolation into robot::RobotCommand (monotone C1), and the generators of the
+//! paper's configurations built with a KeyframeBuilder. See docs/motion.md.
 #pragma once
 
 #include "arms/motion/generators.hpp"
+#include "arms/motion/keyframe_builder.hpp"
 #include "arms/motion/scenario.hpp"
+#include "arms/motion/scenario_csv.hpp"
+#include "arms/motion/scenario_sampler.hpp"

@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "arms/kinematics/arms_geometry.hpp"
+#include "arms/motion/scenario_csv.hpp"
+#include "arms/motion/scenario_sampler.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "support/test_config.hpp"
 

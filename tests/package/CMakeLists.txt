@@ -12,7 +12,7 @@ foreach(header IN LISTS ARMS_PUBLIC_HEADERS)
 endforeach()
 add_library(arms_headers_self_contained OBJECT ${ARMS_SELF_CONTAINED_SOURCES})
 target_link_libraries(arms_headers_self_contained PRIVATE arms::control arms_project_options)
-target_compile_options(arms_headers_self_contained PRIVATE -fno-exceptions -fno-rtti)
+target_compile_options(arms_headers_self_contained PRIVATE -fno-exceptions -fno-rtti -Wfloat-equal)
 # The object library is part of `all`, so a header that does not compile alone fails the build;
 # the test below makes that visible in the test report too.
 add_test(NAME package.headers_self_contained

@@ -38,6 +38,7 @@
 
 #include <Eigen/Core>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/kinematics/arctan2.hpp"
 #include "arms/kinematics/detail/joint_angles.hpp"
 #include "arms/kinematics/detail/joint_range.hpp"
@@ -214,7 +215,8 @@ class LegArm {
     const Scalar beta = Scalar(0.5) * (planar.a[1] - planar.a[0]);
     // The target on the pitch axis itself (X = Z = 0): planar_two_link chose the point from the
     // current angle; both abduction branches then use that same planar answer.
-    const bool same_planar = planar.singular || (pm[0] == Scalar(0) && zabs == Scalar(0));
+    const bool same_planar = planar.singular || (arms::detail::exactly_equal(pm[0], Scalar(0)) &&
+                                                   arms::detail::exactly_equal(zabs, Scalar(0)));
     for (int up = 0; up < 2; ++up) {
       const Scalar phi1 = singular && !(r2 > Scalar(0)) ? phi_now[0] : axis_angle - (up ? offset_angle : -offset_angle);
       Scalar a[2] = {planar.a[0], planar.a[1]};

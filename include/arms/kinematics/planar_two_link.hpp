@@ -21,6 +21,7 @@
 #include <cmath>
 #include <limits>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/kinematics/arctan2.hpp"
 #include "arms/kinematics/detail/joint_angles.hpp"
 #include "arms/kinematics/detail/joint_range.hpp"
@@ -62,7 +63,7 @@ template <typename Scalar>
   out.projected = std::fabs(rho_c - rho) > tolerance;
   // The squared distance the angles use: rho2 itself inside the annulus (one rounding fewer than
   // rho_c^2), the boundary's square outside it.
-  const Scalar rho2_c = rho_c == rho ? rho2 : rho_c * rho_c;
+  const Scalar rho2_c = arms::detail::exactly_equal(rho_c, rho) ? rho2 : rho_c * rho_c;  // the clamp did not act
   Scalar dx = x, dz = z;  // a vector along the reached point's direction (its length does not matter)
   if (rho > Scalar(0)) {
     const Scalar scale = rho_c / rho;

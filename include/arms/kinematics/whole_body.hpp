@@ -66,6 +66,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/kinematics/arms_geometry.hpp"
 #include "arms/kinematics/arctan2.hpp"
 #include "arms/kinematics/detail/bordered_ldlt.hpp"
@@ -506,7 +507,8 @@ class WholeBody {
     const Vector3 m_m = rm.transpose() * up_b.cross(rt * h_g);  // normal of the vertical plane through h
     // First pass with the heading of f for the current steering axis (the centre does not depend on it).
     const Vector3 q1_now = current.template segment<3>(0);
-    if (!(shank.q11 == q1_now[0] && shank.q12 == q1_now[1])) {  // not cached (NaN never compares equal)
+    if (!(arms::detail::exactly_equal(shank.q11, q1_now[0]) &&
+          arms::detail::exactly_equal(shank.q12, q1_now[1]))) {  // not cached (NaN never compares equal)
       const Scalar s_now = arm1_.geometric(q1_now)[0] + arm1_.geometric(q1_now)[1];
       shank.sin_s = std::sin(s_now);
       shank.cos_s = std::cos(s_now);
@@ -528,8 +530,8 @@ class WholeBody {
         const Scalar q3 = detail::to_joint(phi3, p_.arm1.axis_sign[2], p_.arm1.zero_offset[2]);
         const Scalar q3c = detail::clamp(q3, p_.arm1.angle_min[2], p_.arm1.angle_max[2]);
         r1.q[2] = q3c;
-        heading_exact = q3c == q3;
-        if (q3c != q3 && r1.status == IkStatus::kOk) r1.status = IkStatus::kJointLimit;
+        heading_exact = arms::detail::exactly_equal(q3c, q3);  // the clamp did not act
+        if (!heading_exact && r1.status == IkStatus::kOk) r1.status = IkStatus::kJointLimit;
       } else {
         r1.singular = true;
       }

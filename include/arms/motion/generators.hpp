@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! Generators of scenarios for the paper's configurations (issue 5, section 2;
-//! paper Sec. II, Fig. 1 and Exps. 2, 3, 6): standing up and down on Arms 1-3,
+//! Generators of scenarios for the paper's configurations (paper Sec. II,
+//! Fig. 1 and Exps. 2, 3, 6): standing up and down on Arms 1-3,
 //! wheeled driving with Arms 2 and 3 lifted, wheeled-legged tripedal walking,
 //! wheeled driving while grasping with Arms 2, 3 and 4, and raising the torso
 //! to pick a bag with Arm 4. Each returns a Scenario of sparse keyframes
-//! (scenario.hpp interpolates them) built from parameters with units.
+//! (scenario_sampler.hpp interpolates them) built from parameters with units,
+//! each through a KeyframeBuilder (keyframe_builder.hpp).
 //!
 //! ## Model (docs/motion.md)
 //! Flat ground z = 0 and the torso pose of kinematics/whole_body.hpp; the torso
@@ -43,87 +44,13 @@
 #include "arms/kinematics/arms_geometry.hpp"
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/whole_body.hpp"
+#include "arms/motion/keyframe_builder.hpp"
 #include "arms/motion/scenario.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "arms/robot/robot_command.hpp"
 #include "arms/robot/tricycle.hpp"
 
 namespace arms::motion {
-
-//! The robot the generators plan for.
-struct RobotModel {
-  kinematics::WholeBodyParameters<double> body = kinematics::arms_whole_body<double>();  ///< the four arms
-  //! x_B of the passive wheels' axle midpoint (the tricycle's frame A), m. ASSUMED -0.15 m (tricycle.hpp).
-  double passive_axle_x = -0.15;
-  //! Tricycle geometry; contact_x and contact_y are recomputed from the posture (wheel contact - A), and
-  //! wheel_radius is taken from body.arm1. Table I's theta13 range and 62.83 rad/s wheel rate limit.
-  robot::TricycleGeometry<double> tricycle{};
-
-  //! The tricycle for a wheel contact at x_B = wheel_x, y_B = wheel_y (m).
-  [[nodiscard]] robot::TricycleGeometry<double> tricycle_for(double wheel_x, double wheel_y) const noexcept {
-    robot::TricycleGeometry<double> g = tricycle;
-    g.wheel_radius = body.arm1.wheel_radius;
-    g.contact_x = wheel_x - passive_axle_x;
-    g.contact_y = wheel_y;
-    return g;
-  }
-};
-
-//! The home posture (file comment). Defaults: ASSUMED values that fit arms_whole_body() and Table I
-//! with margin (every arm well inside its workspace and limits; tests/motion check it).
-struct Stance {
-  double height = 0.25;      ///< torso origin above the ground, m (passive wheels touching: ASSUMED)
-  double wheel_x = 0.40;     ///< x_B of Arm 1's wheel contact point, m (y_B: Arm 1's plane)
-  double foot_x = 0.05;      ///< x_B of the feet, m
-  double foot_y = 0.20;      ///< |y_B| of the feet, m (Arm 2 at -foot_y, Arm 3 at +foot_y)
-  double arm4_yaw = 0.0;     ///< Arm 4's theta41 at rest, rad
-  double arm4_pitch = 0.0;   ///< Arm 4's theta42 at rest, rad (positive: pointing down)
-};
-
-//! Outcome of a generator.
-enum class GeneratorStatus : std::uint8_t {
-  kOk = 0,             ///< the scenario is built
-  kInvalidParameters,  ///< a parameter is NaN, infinite or out of its documented range (see `message`)
-  kUnreachable,        ///< a keyframe's IK is not kOk (see `time`, `arm`, `ik_status`)
-  kWheelLimit,         ///< the wheel rate or steering needed exceeds the tricycle's limits
-};
-
-[[nodiscard]] constexpr const char* to_string(GeneratorStatus status) noexcept {
-  switch (status) {
-    case GeneratorStatus::kOk: return "ok";
-    case GeneratorStatus::kInvalidParameters: return "invalid parameters";
-    case GeneratorStatus::kUnreachable: return "a keyframe is unreachable";
-    case GeneratorStatus::kWheelLimit: return "the wheel rate or steering exceeds its limit";
-  }
-  return "unknown";
-}
-
-//! A generated scenario, or why there is none.
-struct Generated {
-  GeneratorStatus status = GeneratorStatus::kOk;
-  Scenario scenario;  ///< the keyframes (empty unless kOk)
-  double time = 0.0;  ///< kUnreachable: the keyframe's time, s
-  int arm = 0;        ///< kUnreachable: the arm (1..4)
-  kinematics::IkStatus ik_status = kinematics::IkStatus::kOk;  ///< kUnreachable: that arm's IK status
-  std::string message;  ///< a sentence for users (empty when kOk)
-
-  [[nodiscard]] bool ok() const noexcept { return status == GeneratorStatus::kOk; }
-};
-
-//! A start for the arms' IK branch choice (closest branch to it): Arm 1 with the thigh forward and the
-//! shank down (knee branch 0, phi2 > 0), so that the steering axis stays near vertical; the legs with the
-//! knee forward of the foot... i.e. their branch 0; Arm 4 at zero. Every generated scenario is tracked
-//! continuously from it (tests/motion), and a controller should start its IK from it.
-[[nodiscard]] inline Eigen::Matrix<double, kinematics::kArmJointCount, 1> nominal_joints() noexcept {
-  Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = Eigen::Matrix<double, kinematics::kArmJointCount, 1>::Zero();
-  q[0] = -1.2;  // theta11, rad
-  q[1] = 1.2;   // theta12, rad
-  q[4] = -0.8;  // theta22, rad
-  q[5] = 1.5;   // theta23, rad
-  q[7] = -0.8;  // theta32, rad
-  q[8] = 1.5;   // theta33, rad
-  return q;
-}
 
 namespace detail {
 
@@ -143,134 +70,6 @@ namespace detail {
 
 [[nodiscard]] inline bool finite_positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
 [[nodiscard]] inline bool finite_nonnegative(double x) noexcept { return std::isfinite(x) && x >= 0.0; }
-
-//! Builds keyframes from ground-frame states through torso_ik() and the arms' FK (file comment).
-class KeyframeBuilder {
- public:
-  using Vector3 = Eigen::Vector3d;
-  using Vector2 = Eigen::Vector2d;
-
-  explicit KeyframeBuilder(const RobotModel& model)
-      : model_(model), body_(model.body), arm1_(model.body.arm1), arm2_(model.body.arm2), arm3_(model.body.arm3),
-        arm4_(model.body.arm4) {}
-
-  //! One ground-frame state.
-  struct State {
-    kinematics::TorsoPose<double> pose{};  ///< torso pose, ground frame (level)
-    Vector3 wheel_contact = Vector3::Zero();  ///< ground frame, m (z = 0)
-    double wheel_heading = 0.0;               ///< ground azimuth of the rolling direction, rad
-    Vector3 foot2 = Vector3::Zero();          ///< ground frame, m (z = 0: on the ground)
-    Vector3 foot3 = Vector3::Zero();          ///< ground frame, m
-    Vector2 q4 = Vector2::Zero();             ///< Arm 4's theta41, theta42, rad
-    double wheel_rate = 0.0;                  ///< rad/s
-  };
-
-  //! The state of the home posture `s` at torso pose (x, y, yaw) (feet on the ground).
-  [[nodiscard]] State home(const Stance& s, double x = 0.0, double y = 0.0, double yaw = 0.0,
-                           double heading = 0.0) const noexcept {
-    State st;
-    st.pose.x = x;
-    st.pose.y = y;
-    st.pose.height = s.height;
-    st.pose.yaw = yaw;
-    st.wheel_contact = to_ground(st.pose, Vector3(s.wheel_x, 0.0, -s.height));
-    st.wheel_heading = yaw + heading;
-    st.foot2 = to_ground(st.pose, Vector3(s.foot_x, -s.foot_y, -s.height));
-    st.foot3 = to_ground(st.pose, Vector3(s.foot_x, s.foot_y, -s.height));
-    st.q4 = Vector2(s.arm4_yaw, s.arm4_pitch);
-    return st;
-  }
-
-  //! p_G = t + R p_B.
-  [[nodiscard]] static Vector3 to_ground(const kinematics::TorsoPose<double>& pose, const Vector3& p_b) noexcept {
-    return pose.translation() + pose.rotation() * p_b;
-  }
-  //! p_B = R^T (p_G - t).
-  [[nodiscard]] static Vector3 to_torso(const kinematics::TorsoPose<double>& pose, const Vector3& p_g) noexcept {
-    return pose.rotation().transpose() * (p_g - pose.translation());
-  }
-
-  //! Appends the keyframe of `state` at time `t` (s). false (and error() set) if unreachable or out of order.
-  bool add(double t, const State& state) {
-    if (failed_) return false;
-    kinematics::GroundContacts<double> contacts;
-    contacts.wheel = state.wheel_contact;
-    contacts.wheel_heading = state.wheel_heading;
-    contacts.foot2 = state.foot2;
-    contacts.foot3 = state.foot3;
-    Eigen::Matrix<double, kinematics::kArmJointCount, 1> current = q_;
-    current.segment<2>(9) = state.q4;
-    const kinematics::PostureResult<double> posture = body_.torso_ik(state.pose, contacts, current);
-    for (std::size_t a = 0; a < 3; ++a) {
-      if (posture.arm_status[a] != kinematics::IkStatus::kOk) return fail(t, static_cast<int>(a) + 1, posture.arm_status[a]);
-    }
-    const Vector2 q4 = state.q4;
-    for (std::size_t j = 0; j < 2; ++j) {
-      const auto i = static_cast<Eigen::Index>(j);
-      if (!(q4[i] >= model_.body.arm4.angle_min[j] && q4[i] <= model_.body.arm4.angle_max[j])) {
-        return fail(t, 4, kinematics::IkStatus::kJointLimit);
-      }
-    }
-    q_ = posture.q;
-    q_.segment<2>(9) = q4;
-    robot::RobotCommand<double> command;
-    command.arm1 = arm1_.fk(q_.segment<3>(0));
-    // Keep the heading continuous across keyframes (atan2 wraps at +-pi).
-    if (have_heading_) {
-      command.arm1.heading = last_heading_ + kinematics::detail::wrap_angle(command.arm1.heading - last_heading_);
-    }
-    have_heading_ = true;
-    last_heading_ = command.arm1.heading;
-    command.arm2 = arm2_.fk(q_.segment<3>(3));
-    command.arm3 = arm3_.fk(q_.segment<3>(6));
-    command.arm4 = arm4_.fk(q4);
-    const Keyframe k = Keyframe::from_command(t, command, state.wheel_rate);
-    if (scenario_.add(k) != KeyframeError::kNone) {
-      failed_ = true;
-      result_.status = GeneratorStatus::kInvalidParameters;
-      result_.time = t;
-      result_.message = "keyframe times not increasing at t = " + std::to_string(t) + " s (a duration is 0?)";
-      return false;
-    }
-    return true;
-  }
-
-  //! The result: the scenario, or the first error.
-  [[nodiscard]] Generated finish() {
-    if (!failed_) {
-      result_.status = GeneratorStatus::kOk;
-      result_.scenario = std::move(scenario_);
-    }
-    return std::move(result_);
-  }
-
-  [[nodiscard]] const RobotModel& model() const noexcept { return model_; }
-
- private:
-  bool fail(double t, int arm, kinematics::IkStatus status) {
-    failed_ = true;
-    result_.status = GeneratorStatus::kUnreachable;
-    result_.time = t;
-    result_.arm = arm;
-    result_.ik_status = status;
-    result_.message = "Arm " + std::to_string(arm) + " cannot reach its keyframe at t = " + std::to_string(t) +
-                      " s (" + kinematics::to_string(status) + ")";
-    return false;
-  }
-
-  RobotModel model_;
-  kinematics::WholeBody<double> body_;
-  kinematics::WheelArm<double> arm1_;
-  kinematics::LegArm<double> arm2_;
-  kinematics::LegArm<double> arm3_;
-  kinematics::PanTiltArm<double> arm4_;
-  Eigen::Matrix<double, kinematics::kArmJointCount, 1> q_ = nominal_joints();
-  Scenario scenario_;
-  Generated result_;
-  bool failed_ = false;
-  bool have_heading_ = false;
-  double last_heading_ = 0.0;
-};
 
 [[nodiscard]] inline Generated invalid(const std::string& message) {
   Generated g;
@@ -436,18 +235,18 @@ inline void drive_phase(KeyframeBuilder& b, double& t, KeyframeBuilder::State ba
     g.status = GeneratorStatus::kWheelLimit;
     return g;
   }
-  detail::KeyframeBuilder b(model);
+  KeyframeBuilder b(model);
   // Arms 2/3 lifted and the wheel contact fixed in the torso frame: alpha_i do not depend on the torso's
   // ground pose while driving, so the keyframes are built at the start pose.
-  const detail::KeyframeBuilder::State ground = b.home(p.stance);
+  const KeyframeBuilder::State ground = b.home(p.stance);
   double t = 0.0;
   b.add(t, ground);
   const Eigen::Vector2d q4(p.stance.arm4_yaw, p.stance.arm4_pitch);
   const Eigen::Vector3d lifted2(p.lifted_foot.x(), -p.lifted_foot.y(), p.lifted_foot.z());
   detail::lift_feet(b, t, ground, lifted2, p.lifted_foot, p.foot_clearance, p.lift_time, true, q4);
-  detail::KeyframeBuilder::State lifted = ground;
-  lifted.foot2 = detail::KeyframeBuilder::to_ground(ground.pose, lifted2);
-  lifted.foot3 = detail::KeyframeBuilder::to_ground(ground.pose, p.lifted_foot);
+  KeyframeBuilder::State lifted = ground;
+  lifted.foot2 = KeyframeBuilder::to_ground(ground.pose, lifted2);
+  lifted.foot3 = KeyframeBuilder::to_ground(ground.pose, p.lifted_foot);
   detail::drive_phase(b, t, lifted, wheel.steering, wheel.wheel_rate, p.steer_time, p.ramp_time, p.cruise_time);
   detail::lift_feet(b, t, ground, lifted2, p.lifted_foot, p.foot_clearance, p.lift_time, false, q4);
   return b.finish();
@@ -512,7 +311,7 @@ struct BodyProfile {
 [[nodiscard]] inline Generated walk(const WalkParameters& p = {}, const RobotModel& model = {},
                                     BodyProfile* profile = nullptr) {
   using detail::finite_positive;
-  using State = detail::KeyframeBuilder::State;
+  using State = KeyframeBuilder::State;
   if (!detail::stance_valid(p.stance) || !finite_positive(p.step_length) || !finite_positive(p.period) ||
       !std::isfinite(p.duty) || p.duty < 0.55 || p.duty > 0.95 || p.cycles < 1 || p.cycles > 100 ||
       !std::isfinite(p.omega) || !finite_positive(p.ramp_time) || !finite_positive(p.steer_time) ||
@@ -538,7 +337,7 @@ struct BodyProfile {
   const double t_end = t_last_td + p.ramp_time + p.steer_time;
   if (profile != nullptr) *profile = body;
 
-  detail::KeyframeBuilder b(model);
+  KeyframeBuilder b(model);
   const Stance& s = p.stance;
   // Torso pose at t: A's pose, the torso origin -passive_axle_x ahead of A along the heading.
   const auto pose_at = [&](double t) {
@@ -564,7 +363,7 @@ struct BodyProfile {
     } else {
       t_mid = 0.5 * (lift_off(j, k - 1) + swing + lift_off(j, k));
     }
-    return detail::KeyframeBuilder::to_ground(pose_at(t_mid), home_b[j]);
+    return KeyframeBuilder::to_ground(pose_at(t_mid), home_b[j]);
   };
   // Leg j's foot at time t, ground frame: on its footprint in stance, on the swing curve otherwise.
   const double c = p.clearance_fraction;
@@ -622,7 +421,7 @@ struct BodyProfile {
   for (const double t : times) {
     State st;
     st.pose = pose_at(t);
-    st.wheel_contact = detail::KeyframeBuilder::to_ground(st.pose, Eigen::Vector3d(s.wheel_x, 0.0, -s.height));
+    st.wheel_contact = KeyframeBuilder::to_ground(st.pose, Eigen::Vector3d(s.wheel_x, 0.0, -s.height));
     const bool steered = t > 0.0 && t < t_end;
     st.wheel_heading = st.pose.yaw + (steered ? wheel.steering : 0.0);
     st.foot2 = foot_at(0, t);
@@ -659,7 +458,7 @@ struct DriveGraspParameters {
 
 [[nodiscard]] inline Generated drive_grasp(const DriveGraspParameters& p = {}, const RobotModel& model = {}) {
   using detail::finite_positive;
-  using State = detail::KeyframeBuilder::State;
+  using State = KeyframeBuilder::State;
   if (!detail::stance_valid(p.stance) || !p.object.allFinite() || !finite_positive(p.half_width) ||
       !detail::finite_nonnegative(p.opening) || !finite_positive(p.reach_time) || !finite_positive(p.grasp_time) ||
       !std::isfinite(p.v) || !std::isfinite(p.omega) || !detail::finite_nonnegative(p.cruise_time) ||
@@ -683,12 +482,12 @@ struct DriveGraspParameters {
     g.ik_status = aim.status;
     return g;
   }
-  detail::KeyframeBuilder b(model);
+  KeyframeBuilder b(model);
   const State ground = b.home(p.stance);
   const auto hands = [&](double half) {
     State st = ground;
-    st.foot2 = detail::KeyframeBuilder::to_ground(ground.pose, p.object + Eigen::Vector3d(0.0, -half, 0.0));
-    st.foot3 = detail::KeyframeBuilder::to_ground(ground.pose, p.object + Eigen::Vector3d(0.0, half, 0.0));
+    st.foot2 = KeyframeBuilder::to_ground(ground.pose, p.object + Eigen::Vector3d(0.0, -half, 0.0));
+    st.foot3 = KeyframeBuilder::to_ground(ground.pose, p.object + Eigen::Vector3d(0.0, half, 0.0));
     st.q4 = aim.q;
     return st;
   };
@@ -729,13 +528,13 @@ struct PickBagParameters {
 
 [[nodiscard]] inline Generated pick_bag(const PickBagParameters& p = {}, const RobotModel& model = {}) {
   using detail::finite_positive;
-  using State = detail::KeyframeBuilder::State;
+  using State = KeyframeBuilder::State;
   if (!detail::stance_valid(p.stance) || !finite_positive(p.raised_height) || !finite_positive(p.stand_time) ||
       !p.approach.allFinite() || !p.grasp.allFinite() || !p.lifted.allFinite() || !finite_positive(p.reach_time) ||
       !finite_positive(p.grasp_time) || !finite_positive(p.hold_time)) {
     return detail::invalid("pick-bag: heights and times > 0, Arm 4 angles finite");
   }
-  detail::KeyframeBuilder b(model);
+  KeyframeBuilder b(model);
   State st = b.home(p.stance);
   double t = 0.0;
   b.add(t, st);

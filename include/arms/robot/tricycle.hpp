@@ -48,6 +48,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/robot/arms_joints.hpp"
 
 namespace arms::robot {
@@ -117,9 +118,11 @@ struct TricycleGeometry {
       return TricycleError::kNotFinite;
     }
     if (!(wheel_radius > Scalar(0))) return TricycleError::kRadiusNotPositive;
-    if (contact_x == Scalar(0)) return TricycleError::kContactOnAxle;
+    if (arms::detail::exactly_equal(contact_x, Scalar(0))) return TricycleError::kContactOnAxle;
     if (!(track_width > Scalar(0))) return TricycleError::kTrackNotPositive;
-    if (steering_sign != Scalar(1) && steering_sign != Scalar(-1)) return TricycleError::kSignNotUnit;
+    if (!arms::detail::exactly_equal(steering_sign, Scalar(1)) && !arms::detail::exactly_equal(steering_sign, Scalar(-1))) {
+      return TricycleError::kSignNotUnit;
+    }
     if (std::fabs(steering_offset) > pi) return TricycleError::kOffsetTooLarge;
     if (!(steering_min < steering_max)) return TricycleError::kSteeringRangeEmpty;
     if (steering_min < Scalar(-2) * pi || steering_max > Scalar(2) * pi) return TricycleError::kSteeringRangeTooWide;
@@ -236,7 +239,7 @@ class Tricycle {
     // Requested contact velocity in A.
     const Scalar cx = v - omega * g_.contact_y;
     const Scalar cy = omega * g_.contact_x;
-    if (cx == Scalar(0) && cy == Scalar(0)) {
+    if (arms::detail::exactly_equal(cx, Scalar(0)) && arms::detail::exactly_equal(cy, Scalar(0))) {
       // Zero twist (a != 0 makes this v = omega = 0): any steering is exact; keep the present one.
       hold(out, previous_steering);
       out.v = v;
@@ -325,7 +328,7 @@ class Tricycle {
   void hold(Command& out, Scalar previous) const noexcept {
     const Scalar q = joint_from_steering(previous);
     out.theta13 = clamp(q);
-    out.steering_limited = out.theta13 != q;
+    out.steering_limited = !arms::detail::exactly_equal(out.theta13, q);  // the clamp acted
     out.steering = out.steering_limited ? steering_from_joint(out.theta13) : previous;
     out.wheel_rate = Scalar(0);
     out.steering_held = true;
