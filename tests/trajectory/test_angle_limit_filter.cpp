@@ -537,6 +537,65 @@ LD oracle_brake(double ref1, double ref2, const Rates<double>& r) {
   return 2.0L * ld(ref1) - ld(ref2) + t2 * std::clamp(wanted, ld(r.amin), ld(r.amax));
 }
 
+//! Where the exact braking path from ref1 with first step u stops: the
+//! position after u, then the steps u - brake, u - 2 brake, ... while they keep
+//! u's sign (long double, step by step).
+LD path_stop(LD ref1, LD u, LD brake) {
+  LD x = ref1;
+  const LD sign = u > 0 ? 1.0L : -1.0L;
+  for (LD s = std::fabs(u); s > 0; s -= brake) x += sign * s;
+  return x;
+}
+
+//! The largest |step| in [0, |u_c|] (u_c's sign) whose exact braking path stops at
+//! or before `bound`, by bisection on path_stop: independent of largest_safe_step().
+LD oracle_largest_safe(LD ref1, LD u_c, LD brake, LD bound) {
+  const LD sign = u_c > 0 ? 1.0L : -1.0L;
+  const auto ok = [&](LD m) { return sign * (path_stop(ref1, sign * m, brake) - bound) <= 0; };
+  if (ok(std::fabs(u_c))) return std::fabs(u_c);
+  LD lo = 0;
+  LD hi = std::fabs(u_c);
+  for (int i = 0; i < 80; ++i) {
+    const LD mid = 0.5L * (lo + hi);
+    (ok(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+//! The braking branch's result (`theta`) for candidate phi: the braking step, or a step
+//! between it and the candidate's whose exact braking path stops inside [lo, hi] (to `tol`),
+//! no shorter than the oracle's largest such step less the rounding margin (every
+//! `oracle_every`-th call).
+::testing::AssertionResult branch_result_ok(double theta, double phi, double ref1, double ref2, double lo, double hi,
+                                            const Rates<double>& r, bool with_oracle) {
+  const LD brake = oracle_brake(ref1, ref2, r);
+  const LD scale = std::max({std::fabs(ld(ref1)), std::fabs(ld(ref2)), std::fabs(ld(lo)), std::fabs(ld(hi)), 1e-6L});
+  const LD ulp = eps<double>() * scale;
+  if (std::fabs(ld(theta) - brake) <= 8.0L * ulp) return ::testing::AssertionSuccess();
+  const LD u_c = ld(phi) - ld(ref1);
+  const LD u = ld(theta) - ld(ref1);
+  const LD t2 = ld(r.t) * ld(r.t);
+  const LD a_brake = u_c > 0 ? -t2 * ld(r.amin) : t2 * ld(r.amax);
+  const LD bound = u_c > 0 ? ld(hi) : ld(lo);
+  if (!(u * u_c > 0) || std::fabs(u) > std::fabs(u_c) || (u - (brake - ld(ref1))) * u_c < -8.0L * ulp) {
+    return ::testing::AssertionFailure() << "not between the brake " << static_cast<double>(brake)
+                                         << " and the candidate";
+  }
+  const LD stop = path_stop(ld(ref1), u, a_brake);
+  const LD n = std::floor(std::fabs(u) / a_brake) + 2.0L;
+  if ((stop - bound) * (u_c > 0 ? 1 : -1) > 8.0L * n * ulp) {
+    return ::testing::AssertionFailure() << "its braking path stops at " << static_cast<double>(stop);
+  }
+  if (with_oracle) {
+    const LD best = oracle_largest_safe(ld(ref1), u_c, a_brake, bound);
+    if (std::fabs(u) < best - 16.0L * n * ulp) {
+      return ::testing::AssertionFailure() << "step " << static_cast<double>(u) << " shorter than the largest safe "
+                                           << static_cast<double>(best);
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
 //! Exact predicted stop of the candidate phi (oracle L and matrix-form simulation).
 LD oracle_stop(double phi, double ref1, const Rates<double>& r) {
   const double v = (phi - ref1) / r.t;  // the filter's own v, the input of eq. (3)
@@ -580,9 +639,7 @@ TEST(AngleLimitFilter, PassesThroughInsideAndBrakesOutside) {
       ++passed;
     } else if (stop < ld(theta_min) - margin || stop > ld(theta_max) + margin) {
       ASSERT_TRUE(out.braking);
-      const LD expected = oracle_brake(ref1, ref2, r);
-      const LD tol = 8.0L * eps<double>() * std::max({std::fabs(ld(ref1)), std::fabs(ld(ref2)), 1e-6L});
-      ASSERT_LE(std::fabs(ld(out.theta_ref) - expected), tol);
+      ASSERT_TRUE(branch_result_ok(out.theta_ref, phi, ref1, ref2, theta_min, theta_max, r, i % 20 == 0));
       ++braked;
     }
   }

@@ -42,6 +42,9 @@ constexpr ConfigError kAllErrors[] = {
     ConfigError::kBrakingHorizonTooLong,
     ConfigError::kBelowResolution,
     ConfigError::kUnknownMode,
+    ConfigError::kNotConfigured,
+    ConfigError::kWeightOutOfRange,
+    ConfigError::kMagnitudeTooLarge,
 };
 
 template <typename S>

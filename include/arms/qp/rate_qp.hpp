@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! The velocity/acceleration QP of step 1 (paper eq. (2), control-spec.md
-//! "Step 1"), solved exactly in closed form by dynamic programming.
+//! The velocity/acceleration QP of step 1 (paper eq. (2)), solved exactly in
+//! closed form by dynamic programming.
 //!
-//! ## The problem (spec indexing, N = 3)
+//! ## The problem (N = 3)
 //! Variables e_h, h = 0..N-1, phi_h = c_h + e_h, phi_{-1} = r1, phi_{-2} = r2:
 //!
-//!     minimize   w_0 e_0^2 + sum_{h>=1} w_h (e_h - e_{h-1})^2          (spec: w_0 = 1)
+//!     minimize   w_0 e_0^2 + sum_{h>=1} w_h (e_h - e_{h-1})^2          (the paper: w_0 = 1)
 //!     subject to T vmin   <= phi_h - phi_{h-1}               <= T vmax
 //!                T^2 amin <= phi_h - 2 phi_{h-1} + phi_{h-2} <= T^2 amax
 //!
@@ -41,7 +41,7 @@
 //! hold to rounding): the tests compare it with a brute-force enumeration of
 //! all active sets in the original e-variables.
 //!
-//! Facts from control-spec.md that this solver keeps bit-exact:
+//! Facts of the per-joint contract that this solver keeps bit-exact:
 //!  * if e = 0 is feasible the answer is e = 0 and phi_h == c_h to the last
 //!    bit (checked first, in the same u-variables, so the fast path and the
 //!    dynamic programme agree on feasibility);
@@ -78,6 +78,27 @@ enum class RateQpStatus : std::uint8_t {
                     ///< phi then decelerates at the acceleration limit (only reachable from an invalid state)
 };
 
+//! The name of `kind`, e.g. "velocity upper".
+[[nodiscard]] constexpr const char* to_string(RowKind kind) noexcept {
+  switch (kind) {
+    case RowKind::kVelocityLower: return "velocity lower";
+    case RowKind::kVelocityUpper: return "velocity upper";
+    case RowKind::kAccelerationLower: return "acceleration lower";
+    case RowKind::kAccelerationUpper: return "acceleration upper";
+  }
+  return "unknown";
+}
+
+//! A short English description of `status`.
+[[nodiscard]] constexpr const char* to_string(RateQpStatus status) noexcept {
+  switch (status) {
+    case RateQpStatus::kUnmodified: return "unmodified";
+    case RateQpStatus::kModified: return "modified";
+    case RateQpStatus::kInfeasible: return "infeasible";
+  }
+  return "unknown";
+}
+
 //! One instance of the step-1 QP. Units: rad for angles and bounds.
 template <typename Scalar, std::size_t N = 3>
 struct RateQpProblem {
@@ -85,7 +106,7 @@ struct RateQpProblem {
   std::array<Scalar, N> command{};  ///< c_h; for N = 3: theta_cmd[k-2], theta_cmd[k-1], theta_cmd[k]
   Scalar ref1{};                    ///< phi_{-1} = theta_ref[k-1] (final reference, after step 2)
   Scalar ref2{};                    ///< phi_{-2} = theta_ref[k-2]
-  std::array<Scalar, N> weight{};   ///< weight[0] on e_0^2 (spec: 1); weight[h] on (e_h - e_{h-1})^2; all > 0
+  std::array<Scalar, N> weight{};   ///< weight[0] on e_0^2 (the paper: 1); weight[h] on (e_h - e_{h-1})^2; all > 0
   Scalar step_min{};                ///< T vmin, lower bound on phi_h - phi_{h-1}, rad (< 0)
   Scalar step_max{};                ///< T vmax, rad (> 0)
   Scalar curvature_min{};           ///< T^2 amin, lower bound on phi_h - 2 phi_{h-1} + phi_{h-2}, rad (< 0)
@@ -141,7 +162,11 @@ struct PiecewiseDerivative {
 //! @param problem the instance; its bounds must satisfy step_min < 0 < step_max
 //!        and curvature_min < 0 < curvature_max, weights > 0 (the trajectory
 //!        modifier validates them once, not per sample).
-//! @note control-spec.md "Step 1"; paper eq. (1)-(2).
+//! @note Paper eq. (1)-(2). Overflow: every difference and product formed is
+//!       bounded by the magnitudes TrajectorySettings::validate() admits
+//!       (|angles| <= the joint's range, T |v|, T^2 |a| <= kMaxMagnitude,
+//!       weights in [kMinWeight, kMaxWeight]); the trajectory modifier clamps
+//!       commands into that range.
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
   constexpr std::size_t kMaxPieces = 2 * N - 1;

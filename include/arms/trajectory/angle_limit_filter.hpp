@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! Step 2 of the trajectory modification: the angle-limit lookahead filter
-//! (paper eq. (3), control-spec.md "Step 2").
+//! (paper eq. (3)).
 //!
 //! ## Why (I1) holds: a proof sketch
 //! Write nu_k = (theta_ref[k] - theta_ref[k-1]) / T and call a state
@@ -20,15 +20,32 @@
 //! and phi <= phi_hat. The lower limit holds since phi > theta_ref[k-1].
 //! v < 0 is the mirror image; v = 0 is trivially safe.
 //!
-//! *Braking keeps safety.* The braking branch applies a = sat(-nu_{k-1} / T)
-//! at the acceleration limits, i.e. exactly the first step of the braking
-//! path from the previous (safe) state; the braking path from the new state is
-//! the rest of the same path, so it stops at the same angle.
+//! *The second branch keeps safety.* The paper's braking branch applies
+//! a = sat(-nu_{k-1} / T) at the acceleration limits, i.e. exactly the first
+//! step of the braking path from the previous (safe) state; the braking path
+//! from the new state is the rest of the same path, so it stops at the same
+//! angle (trajectory/braking.hpp). Braking alone leaves a joint that rests
+//! near a limit short of it for good: eq. (3) adds an accelerating sample to
+//! the prediction, so from rest within about 4 T^2 amax of the limit every
+//! candidate towards it fails the test. So this branch takes, of the steps
+//! between the braking step and the candidate, the one closest to the
+//! candidate whose exact braking path still stops inside the limits: the
+//! candidate's step clamped to largest_safe_step(limit - theta_ref[k-1])
+//! (braking.hpp), and the braking step when that is not further (or when the
+//! braking step itself moves away from the candidate: a candidate that turns
+//! back is only feasible from a state that the brake stops). It is safe
+//! by construction (the excursion is increasing in the step), it lies between
+//! two steps that satisfy the QP's rows h = 0 (the braking step and the
+//! candidate's), and a joint driven against a limit lands on it to the
+//! rounding margin of braking.hpp (within T^2 amax), instead of resting a
+//! fixed gap short. When braking is the only safe step it is the paper's
+//! branch, bit for bit.
 //!
 //! From a safe start (at rest inside the limits) every state is safe, hence
 //! (I1). (I2) and (I3): accepted samples satisfy the QP's rows h = 0; a
 //! braking step moves the velocity towards zero by at most the acceleration
-//! limit, so its velocity lies between 0 and the previous one.
+//! limit, so its velocity lies between 0 and the previous one; a clamped
+//! candidate lies between the two.
 //!
 //! *Rounding.* The margin T v that the prediction keeps over the braking path
 //! is far larger than the rounding of one accepted sample. The braking path
@@ -48,6 +65,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
 namespace arms {
@@ -97,37 +115,6 @@ template <typename Scalar>
   return out;
 }
 
-//! One braking step: theta_ref[k] = 2 theta_ref[k-1] - theta_ref[k-2] + T^2 a,
-//! a = sat_[amin, amax](-(theta_ref[k-1] - theta_ref[k-2]) / T^2) (eq. (3), second branch).
-//! @note When the saturation is inactive the result is mathematically
-//!       theta_ref[k-1]; it is returned exactly so that a braked joint is at
-//!       rest to the bit, not within an ulp of rest.
-//! @note Rounding never weakens the brake. theta_ref[k] is an angle, rounded
-//!       to the angle's ulp, while the velocity change T^2 a may be only tens
-//!       of those ulps (float, small accelerations): rounding to nearest would
-//!       then shorten every braking step by the same fraction of an ulp, and
-//!       that bias adds up over the L samples of a stop (found by review: 1.8
-//!       mrad past the limit in float). So the result is computed as
-//!       theta_ref[k-1] + s with s = p + T^2 a formed at the step's own scale,
-//!       and moved by one ulp towards theta_ref[k-1] if rounding made the
-//!       realised step longer than s. The brake is then at least as strong as
-//!       a (stronger by under one ulp of the angle: (I3) to rounding), and the
-//!       stop is never later than the exact braking path's.
-template <typename Scalar>
-[[nodiscard]] Scalar brake_step(Scalar ref1, Scalar ref2, Scalar period, Scalar acceleration_min,
-                                Scalar acceleration_max) noexcept {
-  const Scalar t2 = period * period;
-  const Scalar p = ref1 - ref2;
-  const Scalar wanted = -p / t2;
-  if (wanted >= acceleration_min && wanted <= acceleration_max) return ref1;
-  const Scalar a = std::min(std::max(wanted, acceleration_min), acceleration_max);
-  const Scalar step = p + t2 * a;  // same sign as p: saturated means |p| > T^2 |a|
-  Scalar theta = ref1 + step;
-  const Scalar realised = theta - ref1;
-  if (p > Scalar(0) ? realised > step : realised < step) theta = std::nextafter(theta, ref1);
-  return theta;
-}
-
 //! What the filter did with one sample.
 template <typename Scalar>
 struct AngleFilterResult {
@@ -151,7 +138,9 @@ class AngleLimitFilter {
         angle_max_(limits.angle_max),
         acceleration_min_(limits.acceleration_min),
         acceleration_max_(limits.acceleration_max),
-        period_(period) {}
+        period_(period),
+        brake_up_(BrakeRate<Scalar>::of(-(period * period * limits.acceleration_min))),
+        brake_down_(BrakeRate<Scalar>::of(period * period * limits.acceleration_max)) {}
 
   //! Filters the step-1 reference.
   //! @param phi_ref phi_ref[k], rad
@@ -168,7 +157,17 @@ class AngleLimitFilter {
       out.theta_ref = phi_ref;
     } else {
       out.braking = true;
-      out.theta_ref = brake_step(ref1, ref2, period_, acceleration_min_, acceleration_max_);
+      const Scalar braked = brake_step(ref1, ref2, period_, acceleration_min_, acceleration_max_);
+      out.theta_ref = braked;
+      const Scalar u = phi_ref - ref1;
+      using std::fabs;
+      if (u > Scalar(0) && out.prediction.stop_angle > hi) {  // towards the upper bound
+        const Scalar safe = ref1 + std::min(u, largest_safe_step(hi - ref1, brake_up_, fabs(ref1) + fabs(hi)));
+        if (safe > braked && braked >= ref1) out.theta_ref = safe;
+      } else if (u < Scalar(0) && out.prediction.stop_angle < lo) {  // mirror image
+        const Scalar safe = ref1 - std::min(-u, largest_safe_step(ref1 - lo, brake_down_, fabs(ref1) + fabs(lo)));
+        if (safe < braked && braked <= ref1) out.theta_ref = safe;
+      }
     }
     return out;
   }
@@ -179,6 +178,8 @@ class AngleLimitFilter {
   Scalar acceleration_min_ = Scalar(-1);
   Scalar acceleration_max_ = Scalar(1);
   Scalar period_ = Scalar(1);
+  BrakeRate<Scalar> brake_up_{};    // A = T^2 |amin|: braking an upward motion
+  BrakeRate<Scalar> brake_down_{};  // B = T^2 amax: braking a downward motion
 };
 
 }  // namespace arms

@@ -27,6 +27,9 @@ enum class ConfigError : std::uint8_t {
   kBrakingHorizonTooLong,         ///< a full-speed stop takes more than kMaxBrakingSamples samples
   kBelowResolution,               ///< T^2 * |acceleration bound| is below kMinResolutionUlps ulps of the angle range
   kUnknownMode,                   ///< TrajectorySettings::mode is not a TrajectoryMode enumerator
+  kNotConfigured,                 ///< a default-constructed component: no limits were given
+  kWeightOutOfRange,              ///< a QP weight lies outside [kMinWeight, kMaxWeight]
+  kMagnitudeTooLarge,             ///< a finite angle limit, T |v| or T^2 |a| exceeds kMaxMagnitude of the scalar type
 };
 
 //! A short English description of `error`, for logs and command-line tools.
@@ -49,6 +52,10 @@ enum class ConfigError : std::uint8_t {
     case ConfigError::kBelowResolution:
       return "T^2 * acceleration is below the angle resolution of this floating-point type (use double or a larger T)";
     case ConfigError::kUnknownMode: return "unknown trajectory mode";
+    case ConfigError::kNotConfigured: return "not configured (default-constructed)";
+    case ConfigError::kWeightOutOfRange: return "the QP weights w1, w2 must lie in [1e-6, 1e6]";
+    case ConfigError::kMagnitudeTooLarge:
+      return "an angle limit, T * velocity or T^2 * acceleration is too large for the arithmetic of this floating-point type";
   }
   return "unknown error";
 }
@@ -65,6 +72,22 @@ inline constexpr double kMaxBrakingSamples = 1.0e6;
 //! float on a +-pi joint it rejects |a| below about 24 rad/s^2 at T = 0.5 ms
 //! and below about 600 rad/s^2 at T = 0.1 ms.
 inline constexpr double kMinResolutionUlps = 16.0;
+
+//! The smallest and largest QP weight TrajectorySettings::validate() accepts.
+//! Only the ratio of the weights matters to the optimum; the bounds keep every
+//! product the QP forms finite.
+inline constexpr double kMinWeight = 1e-6;
+inline constexpr double kMaxWeight = 1e6;
+
+//! The largest finite angle limit, T |v| and T^2 |a| TrajectorySettings::validate()
+//! accepts: sqrt(max) / 2^20 (about 1.7e13 in float, 1.3e148 in double). The
+//! stop prediction of eq. (3) multiplies such a quantity by up to
+//! (kMaxBrakingSamples + 2)^2 and the QP by up to 3 kMaxWeight: both stay far
+//! from overflow.
+template <typename Scalar>
+[[nodiscard]] inline Scalar max_magnitude() noexcept {
+  return std::sqrt(std::numeric_limits<Scalar>::max()) / Scalar(1048576);
+}
 
 //! Limits of one joint. All angles in rad, velocities in rad/s, accelerations
 //! in rad/s^2, torque in Nm. An aggregate: `JointLimits<double>{-1, 1, -2, 2, -10, 10, 5}`.
@@ -120,7 +143,7 @@ struct JointLimits {
 //! Which per-joint trajectory modification TrajectorySettings selects.
 enum class TrajectoryMode : std::uint8_t {
   kPaper = 0,    ///< the paper's eq. (1)-(3): step 1 QP, then step 2 angle-limit lookahead (the default)
-  kNoOvershoot,  ///< beyond the paper (issue 6): a target lookahead between steps 1 and 2 so that steps and
+  kNoOvershoot,  ///< beyond the paper: a target lookahead between steps 1 and 2 so that steps and
                  ///< steep ramps are not overshot (trajectory/target_lookahead.hpp)
 };
 
@@ -139,7 +162,7 @@ struct TrajectorySettings {
   Scalar period = Scalar(0.0005);  ///< T, the sample period of the trajectory modification, s (ARMS: 0.5 ms)
   Scalar w1 = Scalar(1);           ///< weight of (e1 - e0)^2 in the QP objective, dimensionless, > 0
   Scalar w2 = Scalar(1);           ///< weight of (e2 - e1)^2 in the QP objective, dimensionless, > 0
-  TrajectoryMode mode = TrajectoryMode::kPaper;  ///< kPaper (eq. (1)-(3), default) or kNoOvershoot (issue 6)
+  TrajectoryMode mode = TrajectoryMode::kPaper;  ///< kPaper (eq. (1)-(3), default) or kNoOvershoot (beyond the paper)
 
   //! Checks the settings and their combination with `limits`.
   [[nodiscard]] ConfigError validate(const JointLimits<Scalar>& limits) const noexcept {
@@ -150,15 +173,30 @@ struct TrajectorySettings {
     if (!isfinite(period) || !isfinite(w1) || !isfinite(w2)) return ConfigError::kInfiniteRate;
     if (!(period > Scalar(0))) return ConfigError::kSamplePeriodNotPositive;
     if (!(w1 > Scalar(0)) || !(w2 > Scalar(0))) return ConfigError::kWeightNotPositive;
+    const auto weight_ok = [](Scalar w) noexcept {
+      return w >= static_cast<Scalar>(kMinWeight) && w <= static_cast<Scalar>(kMaxWeight);
+    };
+    if (!weight_ok(w1) || !weight_ok(w2)) return ConfigError::kWeightOutOfRange;
     if (mode != TrajectoryMode::kPaper && mode != TrajectoryMode::kNoOvershoot) return ConfigError::kUnknownMode;
     const Scalar t2 = period * period;
     const Scalar smallest_acceleration = std::fmin(-limits.acceleration_min, limits.acceleration_max);
+    {
+      using std::fabs;
+      const Scalar big = max_magnitude<Scalar>();
+      const auto too_large = [big](Scalar x) noexcept { return std::isfinite(x) && !(fabs(x) <= big); };
+      if (too_large(limits.angle_min) || too_large(limits.angle_max) || !(period * limits.velocity_max <= big) ||
+          !(period * -limits.velocity_min <= big) || !(t2 * -limits.acceleration_min <= big) ||
+          !(t2 * limits.acceleration_max <= big)) {
+        return ConfigError::kMagnitudeTooLarge;
+      }
+    }
     // T^2 a must be a normal number, or the acceleration rows of the QP collapse to [0, 0].
     if (!(t2 * smallest_acceleration >= std::numeric_limits<Scalar>::min())) return ConfigError::kSamplePeriodTooSmall;
-    // A stop from full speed takes about v / (T |a|) samples; keep that horizon exact.
+    // A stop from full speed takes about v / (T |a|) samples, after the one
+    // accelerating sample eq. (3) predicts first; keep that horizon exact.
     const Scalar max_samples = static_cast<Scalar>(kMaxBrakingSamples);
-    if (limits.velocity_max > max_samples * period * -limits.acceleration_min ||
-        -limits.velocity_min > max_samples * period * limits.acceleration_max) {
+    if (limits.velocity_max + period * limits.acceleration_max > max_samples * period * -limits.acceleration_min ||
+        -limits.velocity_min - period * limits.acceleration_min > max_samples * period * limits.acceleration_max) {
       return ConfigError::kBrakingHorizonTooLong;
     }
     // Joints with angle limits: T^2 |a| must be resolvable next to the angle.
@@ -171,6 +209,21 @@ struct TrajectorySettings {
       if (t2 * smallest_acceleration < resolution) return ConfigError::kBelowResolution;
     }
     return ConfigError::kNone;
+  }
+
+  //! The joint's range R: the largest |angle| at which the smallest velocity
+  //! change per sample, T^2 min(|amin|, amax), still spans kMinResolutionUlps
+  //! ulps (R = T^2 min|a| / (kMinResolutionUlps eps), at most max_magnitude()).
+  //! validate() requires every finite angle limit to lie within it; the
+  //! trajectory modifier clamps commands into [-R, R] (kCommandOutOfRange),
+  //! so a joint without one or both angle limits keeps finite, movable
+  //! references: beyond R the rate limits are below the angle's rounding.
+  //! Only meaningful for settings that validate.
+  [[nodiscard]] Scalar range(const JointLimits<Scalar>& limits) const noexcept {
+    const Scalar a = std::fmin(-limits.acceleration_min, limits.acceleration_max);
+    const Scalar r = period * period * a /
+                     (static_cast<Scalar>(kMinResolutionUlps) * std::numeric_limits<Scalar>::epsilon());
+    return std::fmin(r, max_magnitude<Scalar>());
   }
 };
 

@@ -4,20 +4,42 @@
 //! step 2 (angle-limit lookahead), paper eq. (1)-(3), with per-sample
 //! diagnostics and a defined reaction to bad input.
 //!
-//! Guarantees (control-spec.md), from a state at rest inside the limits, for
-//! ANY command sequence including NaN and inf, every sample satisfies
+//! Guarantees, from a state at rest inside the limits, for ANY command
+//! sequence including NaN, inf and huge finite values, every sample satisfies
 //!   (I1) theta_min <= theta_ref[k] <= theta_max
 //!   (I2) vmin <= (theta_ref[k] - theta_ref[k-1]) / T <= vmax
 //!   (I3) amin <= (theta_ref[k] - 2 theta_ref[k-1] + theta_ref[k-2]) / T^2 <= amax
-//! to rounding. Why: step 1's QP rows h = 0 are (I2)-(I3) against the final
-//! references, and it is always feasible because the previous velocity is
-//! inside [vmin, vmax] (qp/rate_qp.hpp); step 2 either accepts a candidate
-//! whose predicted stop is inside the limits or takes one braking step, and
-//! both keep the state "safe" (trajectory/angle_limit_filter.hpp).
+//! to 16 ulps (float and double) of the scale
+//!   S_k = max(1, |finite angle limits|, |theta_ref[k]|, |theta_ref[k-1]|, |theta_ref[k-2]|)
+//! in position units (T v and T^2 a), and every reference is finite. For a
+//! joint with two finite limits S_k is max(1, |limits|); with one or none it
+//! grows with the reference, never beyond the joint's range R
+//! (TrajectorySettings::range(), where T^2 |a| still spans 16 ulps).
+//! Why: step 1's QP rows h = 0 are (I2)-(I3) against the final references,
+//! and it is always feasible because the previous velocity is inside
+//! [vmin, vmax] (qp/rate_qp.hpp); step 2 either accepts a candidate whose
+//! predicted stop is inside the limits or takes a step at most as far as the
+//! largest one whose braking path stops inside, and both keep the state
+//! "safe" (trajectory/angle_limit_filter.hpp, trajectory/braking.hpp).
+//! Rounding: every new reference is theta_ref[k-1] + u for a step u that
+//! satisfies the rows in floating point, or a command itself; the rows'
+//! differences were formed from, and the reference is rounded to, angles of
+//! magnitude <= S_k, each rounding at most eps S_k; (I2) sums two such
+//! errors, (I3) four, the braking step adds under one ulp (braking.hpp):
+//! under 8 eps S_k in all, 16 stated. The scale is the honest one: a
+//! difference of two angles is only known to an ulp of the angles, so no
+//! bound in ulps of the limits alone can hold where the reference itself is
+//! larger than every finite limit.
+//!
+//! Huge commands. A finite command beyond [-R, R] is clamped to that range
+//! (kCommandOutOfRange): R >= max(1, |finite limits|) for every valid
+//! configuration, so a command beyond a limit still takes the reference to
+//! that limit, and every difference the QP and the lookaheads form stays
+//! finite (<= 4 R). Commands within [-R, R] are used as given.
 //!
 //! Two modes, chosen by TrajectorySettings::mode at construction:
 //!  * TrajectoryMode::kPaper (default): steps 1 and 2 exactly as above.
-//!  * TrajectoryMode::kNoOvershoot (beyond the paper, issue 6): when the QP
+//!  * TrajectoryMode::kNoOvershoot (beyond the paper): when the QP
 //!    had to modify a sample, a target lookahead (trajectory/target_lookahead.hpp)
 //!    bounds its candidate so that the reference can stop at the newest
 //!    command instead of overshooting it, before step 2. Steps and ramps
@@ -39,11 +61,13 @@
 //! @endcode
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "arms/qp/rate_qp.hpp"
 #include "arms/trajectory/angle_limit_filter.hpp"
+#include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 #include "arms/trajectory/target_lookahead.hpp"
 #include "arms/trajectory/velocity_acceleration_modifier.hpp"
@@ -56,7 +80,9 @@ enum class TrajectoryStatus : std::uint8_t {
   kOutsideAngleLimits,    ///< the reference is outside [angle_min, angle_max] (started there): only motion back is accepted
   kInfeasibleState,       ///< the QP had no feasible point (unreachable from a valid state); decelerating
   kNonFiniteCommand,      ///< a NaN/inf command is in the 3-sample window: braking towards rest
-  kInvalidConfiguration,  ///< limits or settings failed validation: the reference holds its initial value
+  kInvalidConfiguration,  ///< limits or settings failed validation (or none were given): the reference holds
+  kCommandOutOfRange,     ///< a finite command beyond the joint's range [-R, R] (TrajectorySettings::range()) was
+                          ///< clamped to it; reported for the sample it arrived in (below every other status)
 };
 
 //! A short English description of `status`.
@@ -67,6 +93,7 @@ enum class TrajectoryStatus : std::uint8_t {
     case TrajectoryStatus::kInfeasibleState: return "infeasible state, decelerating";
     case TrajectoryStatus::kNonFiniteCommand: return "non-finite command, braking";
     case TrajectoryStatus::kInvalidConfiguration: return "invalid configuration";
+    case TrajectoryStatus::kCommandOutOfRange: return "command beyond the joint's range, clamped";
   }
   return "unknown";
 }
@@ -81,7 +108,8 @@ struct TrajectorySample {
   TrajectoryStatus status = TrajectoryStatus::kOk;
   std::uint32_t active_rows = 0;    ///< QP rows active (bit 4 h + kind, qp::row_bit)
   bool modified = false;            ///< step 1 changed the command (QP active or command rejected)
-  bool braking = false;             ///< step 2's braking branch ran
+  bool braking = false;             ///< the reference braked: step 2's second branch ran, or a non-finite command
+                                    ///< in the window made step 1 brake
   TargetKind target = TargetKind::kNone;  ///< kNoOvershoot: the target model the lookahead used (kNone: not applied)
   bool target_limited = false;      ///< kNoOvershoot: the target lookahead changed step 1's candidate
 };
@@ -90,18 +118,22 @@ struct TrajectorySample {
 template <typename Scalar = double>
 class JointTrajectoryModifier {
  public:
-  //! An unconfigured modifier: every step reports kInvalidConfiguration.
-  JointTrajectoryModifier() noexcept : error_(ConfigError::kNotANumber) {}
+  //! An unconfigured modifier: config_error() is kNotConfigured and every
+  //! step reports kInvalidConfiguration.
+  JointTrajectoryModifier() noexcept : error_(ConfigError::kNotConfigured) {}
 
   //! @param limits joint limits (validated here; see config_error())
   //! @param settings T (s), w1, w2, mode (kPaper or kNoOvershoot)
   //! @param angle initial angle at rest, rad; outside the limits is allowed
-  //!        (the reference then only moves back towards them)
+  //!        (the reference then only moves back towards them); a non-finite
+  //!        angle is taken as 0, one beyond the range [-R, R] as +-R
   JointTrajectoryModifier(const JointLimits<Scalar>& limits, const TrajectorySettings<Scalar>& settings = {},
                           Scalar angle = Scalar(0)) noexcept
       : limits_(limits), settings_(settings), error_(settings.validate(limits)) {
     if (error_ != ConfigError::kNone) return;
-    step1_ = VelocityAccelerationModifier<Scalar>(limits, settings, std::isfinite(angle) ? angle : Scalar(0));
+    range_ = settings.range(limits);
+    const Scalar start = std::isfinite(angle) ? std::min(std::max(angle, -range_), range_) : Scalar(0);
+    step1_ = VelocityAccelerationModifier<Scalar>(limits, settings, start);
     filter_ = AngleLimitFilter<Scalar>(limits, settings.period);
     has_angle_limits_ = limits.has_angle_limits();
     no_overshoot_ = settings.mode == TrajectoryMode::kNoOvershoot;
@@ -112,17 +144,19 @@ class JointTrajectoryModifier {
   [[nodiscard]] ConfigError config_error() const noexcept { return error_; }
 
   //! Puts the joint at rest at `angle` (rad). A non-finite angle is refused
-  //! (kNonFiniteCommand, state unchanged).
+  //! (kNonFiniteCommand, state unchanged), and so is one beyond the range
+  //! [-R, R] (kCommandOutOfRange, state unchanged).
   [[nodiscard]] TrajectoryStatus reset(Scalar angle) noexcept {
     if (error_ != ConfigError::kNone) return TrajectoryStatus::kInvalidConfiguration;
     if (!std::isfinite(angle)) return TrajectoryStatus::kNonFiniteCommand;
+    if (!(std::fabs(angle) <= range_)) return TrajectoryStatus::kCommandOutOfRange;
     step1_.reset(angle);
     lookahead_.reset(angle);
     return outside(angle) ? TrajectoryStatus::kOutsideAngleLimits : TrajectoryStatus::kOk;
   }
 
   //! One sample: theta_cmd[k] in, theta_ref[k] out (two samples late).
-  [[nodiscard]] TrajectorySample<Scalar> step(Scalar command) noexcept {
+  [[nodiscard]] TrajectorySample<Scalar> step(Scalar raw_command) noexcept {
     TrajectorySample<Scalar> out;
     const Scalar ref1 = step1_.ref1();
     const Scalar ref2 = step1_.ref2();
@@ -131,6 +165,9 @@ class JointTrajectoryModifier {
       out.status = TrajectoryStatus::kInvalidConfiguration;
       return out;
     }
+    // Finite commands beyond the range are clamped (NaN and inf pass: step 1 brakes on them).
+    const bool clamped = std::isfinite(raw_command) && !(std::fabs(raw_command) <= range_);
+    const Scalar command = clamped ? std::min(std::max(raw_command, -range_), range_) : raw_command;
     const VelocityAccelerationResult<Scalar> s1 = step1_.propose(command);
     out.phi_ref = s1.phi_ref;
     out.active_rows = s1.active_rows;
@@ -151,6 +188,7 @@ class JointTrajectoryModifier {
     } else {
       out.theta_ref = out.phi_ref;
     }
+    out.braking = out.braking || s1.command_rejected;
     step1_.accept(out.theta_ref);
     const Scalar t = settings_.period;
     out.velocity = (out.theta_ref - ref1) / t;
@@ -161,6 +199,8 @@ class JointTrajectoryModifier {
       out.status = TrajectoryStatus::kInfeasibleState;
     } else if (outside(out.theta_ref)) {
       out.status = TrajectoryStatus::kOutsideAngleLimits;
+    } else if (clamped) {
+      out.status = TrajectoryStatus::kCommandOutOfRange;
     }
     return out;
   }
@@ -171,6 +211,8 @@ class JointTrajectoryModifier {
   }
   [[nodiscard]] const JointLimits<Scalar>& limits() const noexcept { return limits_; }
   [[nodiscard]] const TrajectorySettings<Scalar>& settings() const noexcept { return settings_; }
+  //! The joint's range R (TrajectorySettings::range()), rad; 0 when not configured.
+  [[nodiscard]] Scalar range() const noexcept { return range_; }
   [[nodiscard]] TrajectoryMode mode() const noexcept {  ///< the mode in effect (unknown values act as kPaper)
     return no_overshoot_ ? TrajectoryMode::kNoOvershoot : TrajectoryMode::kPaper;
   }
@@ -183,6 +225,7 @@ class JointTrajectoryModifier {
   JointLimits<Scalar> limits_{};
   TrajectorySettings<Scalar> settings_{};
   ConfigError error_ = ConfigError::kNone;
+  Scalar range_ = Scalar(0);
   VelocityAccelerationModifier<Scalar> step1_{};
   AngleLimitFilter<Scalar> filter_{};
   TargetLookahead<Scalar> lookahead_{};

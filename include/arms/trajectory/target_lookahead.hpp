@@ -1,16 +1,10 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! The target lookahead of the no-overshoot trajectory mode
-//! (`TrajectoryMode::kNoOvershoot`, issue 6): a step between step 1 (the
+//! (`TrajectoryMode::kNoOvershoot`): a step between step 1 (the
 //! velocity/acceleration QP, paper eq. (1)-(2)) and step 2 (the angle-limit
 //! lookahead, eq. (3)) that stops the reference from overshooting a command
 //! that comes to rest. Not in the paper.
-//!
-//! ## Why the paper's mode overshoots
-//! Step 1 looks two samples ahead, far less than a braking distance (0.56 rad,
-//! 150 samples at 14.97 rad/s and 200 rad/s^2 with T = 0.5 ms), so a step is
-//! chased at full speed and noticed only when the reference is on it: 0.53 rad
-//! of overshoot and 1.9 s to settle for a 1 rad step (w1 = w2 = 1).
 //!
 //! ## What this step does
 //! It runs only when the QP had to modify the sample (`RateQpStatus::kModified`).
@@ -55,12 +49,13 @@
 //!    the command (two samples late) is never touched, so the QP's e = 0
 //!    answer takes over again when it has caught up.
 //!
-//! u* in closed form: with gap G = y' - theta_ref[k-1] >= 0, the excursion
-//! u + D(u) = (m+1) u - A m (m+1) / 2 on u in [m A, (m+1) A] is continuous and
-//! increasing, so m = max { m >= 0 : A m (m+1) / 2 <= G } and
-//! u* = G / (m+1) + A m / 2. m comes from a square root and is checked at m
-//! and m + 1, so rounding in the root cannot make it off by one (at the
-//! boundary both branches give the same u*).
+//! u* in closed form, and why riding the braking path lands on the target
+//! (braking exactness): trajectory/braking.hpp, largest_safe_step().
+//!
+//! Targets beyond an angle limit are taken at that limit (y is clamped into
+//! [theta_min, theta_max] before any of the above): the reference cannot pass
+//! the limit anyway, and the safety margins, which scale with |y|, then stay
+//! bounded by the limits, so a far command never freezes the reference.
 //!
 //! ## Guarantees, with proofs
 //! *(I1)-(I3), for any command sequence.* The result is either step 1's
@@ -118,47 +113,8 @@
 //! not step over the target by rounding and the last samples are the QP's
 //! exact e = 0 answer: a step lands on the command bit for bit.
 //!
-//! ## Why this mechanism (measured side by side, issue 6's setting)
-//! (A) the paper's QP candidate clamped by the target bound everywhere: as
-//! good on moving commands, but on steps it inherits the QP's own early,
-//! soft braking: with amax = 2000 rad/s^2 and w1 = w2 = 10 a 1 rad step lands
-//! after 0.0855 s, beyond 1.1 x 0.0743 s. (B) the time-optimal step u* in
-//! place of the QP everywhere (a discrete time-optimal tracking filter): lands
-//! every step in 0.0735 s, but on moving commands it locks onto the newest
-//! command instead of the two-samples-late one, so the output stops being
-//! "two samples late" after any transient (on a 1 Hz sine with 1e-4 rad of
-//! noise: 0.0027 rad RMS, below the 2-sample delay's 0.0044) and it tracks a
-//! 1 Hz sine just beyond vmax (2.5 rad) 13 % worse than the choice below.
-//! Chosen: (B) for stop targets, (A) for moving ones. For the moving-target
-//! model, "the command moves on at constant speed" (time-optimal relative
-//! catch-up) was also measured: it overshoots feasible ramps by up to 2.6x
-//! their braking distance and tracks a 2.3 Hz sine beyond amax 6x worse than
-//! "where the command could stop".
-//!
-//! ## Where it does worse than the paper's mode
-//! Measured; docs/figures/modes.png, and tests/trajectory/test_target_lookahead.cpp
-//! prints its tracking table.
-//!  * Commands held for several samples and then stepped (a slower command
-//!    rate up-sampled by zero-order hold): each hold is a potential stop, so
-//!    the reference keeps its braking distance behind: 0.060 rad RMS against
-//!    the paper's 0.0054 on a 1 Hz, 1 rad sine held for 4 samples. Feed
-//!    commands at the sample rate (or interpolated), as the pipeline of
-//!    control-spec.md does.
-//!  * Feasible commands with sample-rate noise: +2 % RMS with 1e-3 rad of
-//!    noise on a 1 Hz, 1 rad sine, +12 % with 1e-2 rad.
-//!  * A feasible-speed ramp that stops abruptly: the bound above (0.137 rad at
-//!    7.5 rad/s); the paper's mode overshot that one ramp less (0.037 rad)
-//!    because it had not settled onto it yet, but up to 3.7x the braking
-//!    distance on random ramps.
-//!  * Random streams (tests/support/streams.hpp): the RMS ratio to the paper's
-//!    mode has a geometric mean of 0.97-1.00 per stream kind (400 streams
-//!    each); > 5 % worse were 2 % of the noise streams (up to 1.6x, mostly
-//!    with limits asymmetric by 2-200x), 5 % of the +-A sample-rate
-//!    alternations (up to 1.35x; 1.17x on ARMS-like symmetric limits) and
-//!    1 % of the chirps (up to 1.18x); 3-12 % of those kinds were > 5 % better.
-//!  * Cost: the bound adds about 30 ns to a sample the QP modifies (a square
-//!    root, floors, a division): 1.0-1.3x the paper's per-sample time on
-//!    theta32, less on steps (it lands exactly and the QP goes idle).
+//! Design history, measurements and where this mode does worse than the
+//! paper's: docs/no_overshoot.md.
 #pragma once
 
 #include <algorithm>
@@ -167,6 +123,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
 namespace arms {
@@ -178,6 +135,16 @@ enum class TargetKind : std::uint8_t {
   kTrack,     ///< moving target: where the newest command could stop, moving on at its smoothed increment
 };
 
+//! The name of `kind`: "none", "stop" or "track".
+[[nodiscard]] constexpr const char* to_string(TargetKind kind) noexcept {
+  switch (kind) {
+    case TargetKind::kNone: return "none";
+    case TargetKind::kStop: return "stop";
+    case TargetKind::kTrack: return "track";
+  }
+  return "unknown";
+}
+
 //! What the target lookahead did with one sample.
 template <typename Scalar>
 struct TargetLookaheadResult {
@@ -187,27 +154,19 @@ struct TargetLookaheadResult {
 };
 
 //! Weight of the newest increment in the smoothed command increment s (per
-//! sample). 1/16 averages sample-rate noise down about 5x at a lag of 16
-//! samples (8 ms at T = 0.5 ms). Measured (RMS, theta32 rates): 1 (no
-//! smoothing) and 1/8 track a sine just beyond amax (1 rad, 2.3 Hz) better,
-//! 0.012 and 0.030 rad against 0.133 (the paper's mode: 1.27), but a 1 Hz
-//! sine with +-0.01 rad of sample-rate noise 4x and 1.1x worse, and let a
-//! noisy step overshoot 20x and 2x more; 1/32 tracks the 2.3 Hz sine 4x worse.
+//! sample): 1/16 averages sample-rate noise down about 5x at a lag of 16
+//! samples (measurements: docs/no_overshoot.md).
 inline constexpr double kIncrementSmoothing = 1.0 / 16.0;
 
 //! Each increment enters the smoothing clamped to kIncrementClamp times
 //! [T vmin, T vmax]: a step then shifts s by at most kIncrementSmoothing *
 //! kIncrementClamp = 1/2 of T vmax (decaying in 16 samples), while noise of up
-//! to +-4 T vmax per sample still averages out unbiased (with a clamp of 1,
-//! a 1 Hz sine with +-0.01 rad of noise was tracked 4x worse; with 4, one
-//! with +-0.03 rad 1.6x worse).
+//! to +-4 T vmax per sample still averages out unbiased.
 inline constexpr double kIncrementClamp = 8.0;
 
-//! Tolerance of the safety test, in ulps of |theta_ref[k-1]| + |y| per braking sample.
+//! Tolerance of the safety test, in ulps of |theta_ref[k-1]| + |y| per braking
+//! sample (more than braking.hpp's kMarginUlps).
 inline constexpr double kSafeUlps = 8.0;
-
-//! Margin kept by the largest safe step, in the same units (less than kSafeUlps).
-inline constexpr double kMarginUlps = 4.0;
 
 //! The target lookahead (see the file comment). Holds the command window
 //! theta_cmd[k-2..k] and the smoothed command increment; the references are
@@ -225,8 +184,10 @@ class TargetLookahead {
         step_max_(period * limits.velocity_max),
         curvature_min_(period * period * limits.acceleration_min),
         curvature_max_(period * period * limits.acceleration_max),
-        up_{-curvature_min_, Scalar(1) / -curvature_min_},
-        down_{curvature_max_, Scalar(1) / curvature_max_} {
+        angle_min_(limits.angle_min),
+        angle_max_(limits.angle_max),
+        up_(BrakeRate<Scalar>::of(-curvature_min_)),
+        down_(BrakeRate<Scalar>::of(curvature_max_)) {
     reset(angle);
   }
 
@@ -255,12 +216,13 @@ class TargetLookahead {
   [[nodiscard]] TargetLookaheadResult<Scalar> limit(Scalar phi_ref, Scalar ref1, Scalar ref2) const noexcept {
     TargetLookaheadResult<Scalar> out;
     out.phi_ref = phi_ref;
-    const Scalar y = command_[2];
     const Scalar p = ref1 - ref2;
     // I(p), formed exactly as in the QP's forward pass (qp/rate_qp.hpp).
     const Scalar lo = std::max(step_min_, p + curvature_min_);
     const Scalar hi = std::min(step_max_, p + curvature_max_);
-    if (!(lo <= hi) || !std::isfinite(y)) return out;  // not reachable after kModified; leave step 1's answer
+    if (!(lo <= hi) || !std::isfinite(command_[2])) return out;  // not reachable after kModified
+    // The target, at most at the angle limits (the file comment).
+    const Scalar y = std::min(std::max(command_[2], angle_min_), angle_max_);
 
     const Scalar scale = std::fabs(ref1) + std::fabs(y);
     const bool upward = y >= ref1;
@@ -278,11 +240,11 @@ class TargetLookahead {
     Scalar u;
     if (upward) {  // bound from above by where the command could stop
       const Scalar target = y + braking_distance(std::max(s, Scalar(0)), up_);
-      const Scalar bound = largest_step(target - ref1, up_, scale);
+      const Scalar bound = largest_safe_step(target - ref1, up_, scale);
       u = stop_target ? bound : std::min(u_qp, bound);
     } else {  // mirror image: bound from below
       const Scalar target = y - braking_distance(std::max(-s, Scalar(0)), down_);
-      const Scalar bound = -largest_step(ref1 - target, down_, scale);
+      const Scalar bound = -largest_safe_step(ref1 - target, down_, scale);
       u = stop_target ? bound : std::max(u_qp, bound);
     }
     u = std::min(std::max(u, lo), hi);
@@ -296,29 +258,13 @@ class TargetLookahead {
   [[nodiscard]] Scalar increment() const noexcept { return increment_; }
 
  private:
-  //! A braking acceleration in per-sample units (A or B of the file comment) and its reciprocal.
-  struct Brake {
-    Scalar step = Scalar(1);     // per-sample velocity change, rad (> 0)
-    Scalar inverse = Scalar(1);  // 1 / step
-  };
-
   [[nodiscard]] bool feasible_motion(Scalar delta) const noexcept {
     return delta != Scalar(0) && delta >= step_min_ && delta <= step_max_;
   }
 
-  //! D(p) = sum_{i>=1} max(0, p - i brake): how far a braking path from step
-  //! p >= 0 still moves (brake > 0, the per-sample velocity change).
-  //! n = floor(p / brake) by the reciprocal: at an integer p / brake the
-  //! rounding may pick n - 1, whose term p - n brake is 0, so D is the same.
-  [[nodiscard]] static Scalar braking_distance(Scalar p, const Brake& brake) noexcept {
-    if (!(p > Scalar(0))) return Scalar(0);
-    const Scalar n = std::floor(p * brake.inverse);
-    return n * (p - brake.step * (n + Scalar(1)) / Scalar(2));
-  }
-
   //! Upward form: does the braking path from (ref1, step p) stay at or below
   //! y? `brake` = A > 0 (per-sample velocity change when braking).
-  [[nodiscard]] static bool is_safe(Scalar ref1, Scalar p, Scalar y, const Brake& brake, Scalar scale) noexcept {
+  [[nodiscard]] static bool is_safe(Scalar ref1, Scalar p, Scalar y, const BrakeRate<Scalar>& brake, Scalar scale) noexcept {
     if (!(p > Scalar(0))) return ref1 <= y;
     const Scalar n = std::floor(p * brake.inverse);
     const Scalar distance = n * (p - brake.step * (n + Scalar(1)) / Scalar(2));
@@ -327,33 +273,16 @@ class TargetLookahead {
     return ref1 + distance <= y + tol;
   }
 
-  //! The largest relative step d >= 0 whose braking path (d - A, d - 2A, ...
-  //! while positive) covers at most `gap` >= 0 including d itself, less the
-  //! rounding margin (never below 0). Closed form of the file comment.
-  [[nodiscard]] static Scalar largest_step(Scalar gap, const Brake& brake, Scalar scale) noexcept {
-    if (!(gap > Scalar(0))) return Scalar(0);
-    const Scalar q = gap * brake.inverse;
-    Scalar m = std::floor((std::sqrt(Scalar(8) * q + Scalar(1)) - Scalar(1)) / Scalar(2));
-    m = std::max(m, Scalar(0));
-    if (m * (m + Scalar(1)) / Scalar(2) > q) {
-      m -= Scalar(1);
-    } else if ((m + Scalar(1)) * (m + Scalar(2)) / Scalar(2) <= q) {
-      m += Scalar(1);
-    }
-    const Scalar d = gap / (m + Scalar(1)) + brake.step * m / Scalar(2);
-    const Scalar margin =
-        static_cast<Scalar>(kMarginUlps) * std::numeric_limits<Scalar>::epsilon() * scale * (m + Scalar(1));
-    return std::max(d - margin, Scalar(0));
-  }
-
   std::array<Scalar, 3> command_{};    // theta_cmd[k-2], theta_cmd[k-1], theta_cmd[k] after observe()
   Scalar increment_ = Scalar(0);       // smoothed theta_cmd[k] - theta_cmd[k-1], in kIncrementClamp [T vmin, T vmax]
   Scalar step_min_ = Scalar(-1);       // T vmin
   Scalar step_max_ = Scalar(1);        // T vmax
   Scalar curvature_min_ = Scalar(-1);  // T^2 amin
   Scalar curvature_max_ = Scalar(1);   // T^2 amax
-  Brake up_{};                         // A = T^2 |amin|: braking an upward motion
-  Brake down_{};                       // B = T^2 amax: braking a downward motion
+  Scalar angle_min_ = -std::numeric_limits<Scalar>::infinity();  // theta_min (targets are clamped into the limits)
+  Scalar angle_max_ = std::numeric_limits<Scalar>::infinity();   // theta_max
+  BrakeRate<Scalar> up_{};                                        // A = T^2 |amin|: braking an upward motion
+  BrakeRate<Scalar> down_{};                                      // B = T^2 amax: braking a downward motion
 };
 
 using TargetLookaheadd = TargetLookahead<double>;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! Step 1 of the trajectory modification: the velocity/acceleration QP
-//! applied to a command stream (paper eq. (1)-(2), control-spec.md "Step 1").
+//! applied to a command stream (paper eq. (1)-(2)).
 //!
 //! **The output lags the command by two samples.** phi_ref[k] = theta_cmd[k-2] + e_k:
 //! the QP looks two samples ahead (theta_cmd[k-1], theta_cmd[k]) to smooth the
@@ -18,7 +18,7 @@
 #include <cstdint>
 
 #include "arms/qp/rate_qp.hpp"
-#include "arms/trajectory/angle_limit_filter.hpp"
+#include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
 namespace arms {
@@ -43,7 +43,7 @@ struct VelocityAccelerationResult {
 //!
 //! Non-finite commands: a sample whose window theta_cmd[k-2..k] holds a NaN
 //! or inf does not solve the QP; phi_ref is one braking step towards rest
-//! (as step 2's braking branch). Exactly the three samples whose windows
+//! (trajectory/braking.hpp). Exactly the three samples whose windows
 //! contain that command brake, then the QP resumes from the braked state,
 //! whose velocity is inside the limits, so (I2)-(I3) hold throughout.
 template <typename Scalar = double>
