@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! The (I1)-(I3) check shared by the trajectory tests (control-spec.md,
-//! "Guarantees"): angle, velocity and acceleration limits of a reference
+//! The (I1)-(I3) check shared by the trajectory tests: angle, velocity and acceleration limits of a reference
 //! sequence, recomputed from the references themselves; and the stream
 //! drivers that test_joint_trajectory_modifier.cpp and
 //! test_target_lookahead.cpp run in either trajectory mode (random and
@@ -34,21 +33,29 @@ struct Violations {
 
 //! Checks (I1)-(I3) for one reference sequence. The differences are taken
 //! here from the references themselves, not from the modifier's diagnostics.
-//! Tolerance: `tol_ulps` * eps * S in position units, S = max(1, |angle limits|).
+//! Tolerance: `tol_ulps` * eps * S_k in position units, with the per-sample
+//! scale S_k = max(1, |finite angle limits|, |initial|, |theta_ref[k]|,
+//! |theta_ref[k-1]|, |theta_ref[k-2]|, T max|v|, T^2 max|a|)
+//! (joint_trajectory_modifier.hpp); for a joint with two finite limits,
+//! references inside them and ordinary rates that is max(1, |limits|, |initial|).
 template <typename Scalar>
 ::testing::AssertionResult satisfies_limits(const JointLimits<Scalar>& lim, Scalar t, Scalar initial,
                                             const std::vector<Scalar>& ref, double tol_ulps, Violations* worst) {
   const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  const double scale = std::max({1.0, std::abs(static_cast<double>(lim.angle_min)),
-                                 std::abs(static_cast<double>(lim.angle_max)), std::abs(static_cast<double>(initial))});
-  const double ulp = eps * scale;
-  const double tol = tol_ulps * ulp;
+  const auto finite_abs = [](Scalar x) { return std::isfinite(x) ? std::abs(static_cast<double>(x)) : 0.0; };
   const double td = static_cast<double>(t);
+  const double rates = std::max({td * -static_cast<double>(lim.velocity_min), td * static_cast<double>(lim.velocity_max),
+                                 td * td * -static_cast<double>(lim.acceleration_min),
+                                 td * td * static_cast<double>(lim.acceleration_max)});
+  const double base =
+      std::max({1.0, finite_abs(lim.angle_min), finite_abs(lim.angle_max), finite_abs(initial), rates});
   double r2 = static_cast<double>(initial);
   double r1 = r2;
   for (std::size_t k = 0; k < ref.size(); ++k) {
     const double r = static_cast<double>(ref[k]);
     if (!std::isfinite(r)) return ::testing::AssertionFailure() << "non-finite reference at k=" << k;
+    const double ulp = eps * std::max({base, std::abs(r), std::abs(r1), std::abs(r2)});
+    const double tol = tol_ulps * ulp;
     const double step = r - r1;
     const double curv = (r - r1) - (r1 - r2);
     const double out_angle = std::max(static_cast<double>(lim.angle_min) - r, r - static_cast<double>(lim.angle_max));

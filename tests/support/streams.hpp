@@ -147,3 +147,92 @@ inline std::vector<double> random_stream(std::mt19937_64& rng, const RandomJoint
 }
 
 }  // namespace arms::test
+
+namespace arms::test {
+
+//! Which angle limits a joint has.
+enum class LimitKind : int { kTwoSided, kLowerOnly, kUpperOnly, kUnlimited, kCount };
+
+//! The name of `kind`, for test output.
+inline const char* limit_kind_name(LimitKind kind) {
+  switch (kind) {
+    case LimitKind::kTwoSided: return "two-sided";
+    case LimitKind::kLowerOnly: return "[min, inf)";
+    case LimitKind::kUpperOnly: return "(-inf, max]";
+    case LimitKind::kUnlimited: return "unlimited";
+    case LimitKind::kCount: break;
+  }
+  return "?";
+}
+
+//! A random joint with angle limits of `kind`. With `extreme`, a third of
+//! the joints get extreme T (1e-6..1 s), rates (1e-3..1e8) and limit
+//! magnitudes (up to 1e6 rad); such joints may fail validate(), which the
+//! caller counts and skips.
+inline RandomJoint random_joint_of_kind(std::mt19937_64& rng, LimitKind kind, bool extreme) {
+  RandomJoint j = random_joint(rng);
+  if (extreme && uniform(rng, 0, 1) < 1.0 / 3.0) {
+    j.settings.period = log_uniform(rng, 1e-6, 1.0);
+    j.limits.acceleration_min = -log_uniform(rng, 1e-3, 1e8);
+    j.limits.acceleration_max = log_uniform(rng, 1e-3, 1e8);
+    const double a = std::min(-j.limits.acceleration_min, j.limits.acceleration_max);
+    // velocities up to what the braking horizon allows, down to far below one sample's change
+    j.limits.velocity_min = -a * j.settings.period * log_uniform(rng, 1e-3, 1e4);
+    j.limits.velocity_max = a * j.settings.period * log_uniform(rng, 1e-3, 1e4);
+    const double centre = uniform(rng, -1, 1) * log_uniform(rng, 1e-3, 1e6);
+    const double width = log_uniform(rng, 1e-4, 1e6);
+    j.limits.angle_min = centre - 0.5 * width;
+    j.limits.angle_max = centre + 0.5 * width;
+  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (kind == LimitKind::kLowerOnly || kind == LimitKind::kUnlimited) j.limits.angle_max = kInf;
+  if (kind == LimitKind::kUpperOnly || kind == LimitKind::kUnlimited) j.limits.angle_min = -kInf;
+  return j;
+}
+
+//! A random start angle for joint `j`: inside its finite limits, near them for
+//! one-sided joints, anywhere within +-`span` for unlimited ones.
+inline double random_start(std::mt19937_64& rng, const RandomJoint& j, double span) {
+  const double lo = std::isfinite(j.limits.angle_min) ? j.limits.angle_min : j.limits.angle_max - span;
+  const double hi = std::isfinite(j.limits.angle_max) ? j.limits.angle_max : lo + span;
+  if (!std::isfinite(lo)) return uniform(rng, -span, span);
+  return uniform(rng, lo, hi);
+}
+
+//! A command stream with magnitudes far beyond any limit: random values
+//! +-10^x with x uniform in [-300, `max_exponent`] (every scale at once),
+//! held runs of such values, +-max_value of the scalar type, sign flips at
+//! the sample rate, and NaN/inf if `non_finite`; mixed with the ordinary
+//! kinds of random_stream. `max_value` is the scalar type's largest finite.
+inline std::vector<double> wild_stream(std::mt19937_64& rng, const RandomJoint& j, std::size_t length,
+                                       double max_exponent, double max_value, bool non_finite) {
+  RandomJoint g = j;  // the ordinary kinds need finite limits: a window of 4 rad stands in for a missing one
+  if (!std::isfinite(g.limits.angle_min)) {
+    g.limits.angle_min = std::isfinite(g.limits.angle_max) ? g.limits.angle_max - 4 : uniform(rng, -3, 1);
+  }
+  if (!std::isfinite(g.limits.angle_max)) g.limits.angle_max = g.limits.angle_min + 4;
+  std::vector<double> c = random_stream(rng, g, static_cast<StreamKind>(std::uniform_int_distribution<int>(0, 6)(rng)),
+                                        length, non_finite);
+  const auto huge = [&]() {
+    const double sign = uniform(rng, 0, 1) < 0.5 ? -1.0 : 1.0;
+    const double x = uniform(rng, 0, 1) < 0.1 ? max_value : std::pow(10.0, uniform(rng, -300, max_exponent));
+    return sign * std::min(x, max_value);
+  };
+  for (std::size_t k = 0; k < length;) {
+    const double u = uniform(rng, 0, 1);
+    const std::size_t run = std::min(length - k, static_cast<std::size_t>(uniform(rng, 1, 400)));
+    if (u < 0.3) {
+      const double v = huge();
+      for (std::size_t i = 0; i < run; ++i) c[k + i] = v;  // held far command
+    } else if (u < 0.45) {
+      for (std::size_t i = 0; i < run; ++i) c[k + i] = huge();  // every magnitude, every sample
+    } else if (u < 0.55) {
+      const double v = huge();
+      for (std::size_t i = 0; i < run; ++i) c[k + i] = (i % 2) ? v : -v;  // sign flips at the sample rate
+    }
+    k += run;
+  }
+  return c;
+}
+
+}  // namespace arms::test

@@ -256,3 +256,223 @@ TEST(JointTrajectoryModifier, DiagnosticsMatchTheReferences) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Far and huge commands on every kind of limits (two-sided, one-sided, unlimited; extreme T and
+// rates): every reference finite, (I1)-(I3) to the tolerance of the per-sample scale S_k, the
+// out-of-range status exactly where a finite command lay beyond the joint's range.
+namespace {
+
+template <typename Scalar>
+void run_wild_streams(long count, std::uint64_t seed, TrajectoryMode mode, double tol_ulps) {
+  std::mt19937_64 rng(seed);
+  constexpr double kMax = static_cast<double>(std::numeric_limits<Scalar>::max());
+  const double max_exponent = std::log10(kMax);
+  long skipped = 0;
+  long clamped = 0;
+  long samples = 0;
+  arms::test::Violations worst;
+  for (long n = 0; n < count; ++n) {
+    const auto kind = static_cast<arms::test::LimitKind>(n % static_cast<long>(arms::test::LimitKind::kCount));
+    const arms::test::RandomJoint j = arms::test::random_joint_of_kind(rng, kind, true);
+    const JointLimits<Scalar> lim = j.limits.template cast<Scalar>();
+    const TrajectorySettings<Scalar> settings = arms::test::settings_of<Scalar>(j.settings, mode);
+    if (settings.validate(lim) != arms::ConfigError::kNone) {
+      ++skipped;
+      continue;
+    }
+    const Scalar range = settings.range(lim);
+    const double span = std::min(10.0, 0.5 * static_cast<double>(range));
+    // A start beyond the range would be clamped (a jump): start inside it.
+    const auto start = std::clamp(static_cast<Scalar>(arms::test::random_start(rng, j, span)), -range, range);
+    const std::vector<double> cmd = arms::test::wild_stream(rng, j, 1500, max_exponent, kMax, n % 3 == 0);
+    JointTrajectoryModifier<Scalar> m(lim, settings, start);
+    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone);
+    std::vector<Scalar> ref;
+    for (const double c : cmd) {
+      const auto command = static_cast<Scalar>(c);
+      const TrajectorySample<Scalar> s = m.step(command);
+      ref.push_back(s.theta_ref);
+      const bool beyond = std::isfinite(command) && std::fabs(command) > range;
+      clamped += beyond;
+      ASSERT_NE(s.status, TrajectoryStatus::kInfeasibleState) << "stream " << n;
+      ASSERT_NE(s.status, TrajectoryStatus::kOutsideAngleLimits) << "stream " << n;
+      if (beyond) {  // a non-finite command still in the window outranks the clamp
+        ASSERT_TRUE(s.status == TrajectoryStatus::kCommandOutOfRange || s.status == TrajectoryStatus::kNonFiniteCommand)
+            << "stream " << n << " status " << arms::to_string(s.status);
+      } else {
+        ASSERT_NE(s.status, TrajectoryStatus::kCommandOutOfRange) << "stream " << n;
+      }
+    }
+    samples += static_cast<long>(cmd.size());
+    ASSERT_TRUE(arms::test::satisfies_limits(lim, settings.period, start, ref, tol_ulps, &worst))
+        << "stream " << n << " " << arms::test::limit_kind_name(kind) << " T=" << j.settings.period;
+  }
+  std::printf("[ wild    ] %s %s: %ld streams (%ld refused by validate()), %ld samples, %ld clamped; worst in ulps of "
+              "S_k: angle %.2f, velocity %.2f, acceleration %.2f (tolerance %.0f)\n",
+              sizeof(Scalar) == 4 ? "float" : "double", arms::to_string(mode), count, skipped, samples, clamped,
+              worst.angle, worst.velocity, worst.acceleration, tol_ulps);
+  EXPECT_LT(skipped, count / 2);
+  EXPECT_GT(clamped, samples / 20);
+}
+
+}  // namespace
+
+TEST(JointTrajectoryModifier, HugeCommandsOnEveryKindOfLimitsKeepTheStateFiniteAndTheLimits) {
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    const auto salt = static_cast<std::uint64_t>(mode);
+    run_wild_streams<double>(arms::test::scaled(2000), arms::test::kSeed + 40 + salt, mode, kDoubleTolUlps);
+    run_wild_streams<float>(arms::test::scaled(2000), arms::test::kSeed + 42 + salt, mode, kDoubleTolUlps);
+  }
+}
+
+// The reported cases: unlimited joints (the wheel) turned 1e308 and +-1e308 into NaN for good.
+TEST(JointTrajectoryModifier, WheelWithHugeCommandsStaysFinite) {
+  const JointLimits<double> lim = arms::robot::arms_joint("theta_w")->limits;
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    for (const std::vector<double>& cmd : {std::vector<double>{0, 1e308, 0, 0}, std::vector<double>{0, -1e308, 1e308, -1e308, 0},
+                                           std::vector<double>{std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()}}) {
+      JointTrajectoryModifier<double> m(lim, {0.0005, 1, 1, mode}, 0.0);
+      std::vector<double> ref;
+      for (int k = 0; k < 4000; ++k) {
+        const TrajectorySample<double> s = m.step(cmd[std::min<std::size_t>(static_cast<std::size_t>(k), cmd.size() - 1)]);
+        ASSERT_TRUE(std::isfinite(s.theta_ref)) << k;
+        ref.push_back(s.theta_ref);
+      }
+      EXPECT_TRUE(satisfies_limits(lim, 0.0005, 0.0, ref, kDoubleTolUlps, nullptr));
+    }
+    JointTrajectoryModifier<float> f(lim.cast<float>(), {0.0005f, 1, 1, mode}, 0.0f);
+    for (int k = 0; k < 4000; ++k) ASSERT_TRUE(std::isfinite(f.step(k % 2 ? 1e35f : -1e35f).theta_ref));
+  }
+}
+
+// A command beyond a limit takes the reference to that limit, in both modes and both scalar
+// types, and it settles within T^2 min(|amin|, amax) of it (braking.hpp: it lands to the
+// rounding margin): far commands (theta32 with 110 in float froze the no-overshoot mode at 0,
+// double from about 5.6e10) and near ones (1.95 held rested 0.207 mrad short of 1.919862).
+template <typename Scalar>
+void expect_settles_at_the_limit(const JointLimits<double>& lim_d, const TrajectorySettings<double>& s, double command,
+                                 double start, long samples) {
+  const JointLimits<Scalar> lim = lim_d.cast<Scalar>();
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    JointTrajectoryModifier<Scalar> m(lim, arms::test::settings_of<Scalar>(s, mode), static_cast<Scalar>(start));
+    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone);
+    std::vector<Scalar> ref;
+    for (long k = 0; k < samples; ++k) ref.push_back(m.step(static_cast<Scalar>(command)).theta_ref);
+    const double limit = static_cast<double>(command > start ? lim.angle_max : lim.angle_min);
+    const double t2a = s.period * s.period * std::min(-lim_d.acceleration_min, lim_d.acceleration_max);
+    EXPECT_LE(std::fabs(static_cast<double>(ref.back()) - limit), t2a)
+        << (sizeof(Scalar) == 4 ? "float " : "double ") << arms::to_string(mode) << " command " << command
+        << ": rests at " << static_cast<double>(ref.back()) << ", limit " << limit;
+    EXPECT_EQ(m.velocity(), Scalar(0));
+    EXPECT_TRUE(satisfies_limits(lim, static_cast<Scalar>(s.period), static_cast<Scalar>(start), ref,
+                                 sizeof(Scalar) == 4 ? kFloatTolUlps : kDoubleTolUlps, nullptr));
+  }
+}
+
+TEST(JointTrajectoryModifier, CommandBeyondALimitSettlesAtTheLimit) {
+  const JointLimits<double> lim = arms::robot::arms_joint("theta32")->limits;
+  const TrajectorySettings<double> s{};
+  for (const double c : {1.95, 2.5, 110.0, 1e6, 5.6e10, 1e20, 1e300, -1.95, -110.0, -1e300}) {
+    expect_settles_at_the_limit<double>(lim, s, c, 0.0, 20000);
+    if (std::fabs(c) < 1e38) expect_settles_at_the_limit<float>(lim, s, c, 0.0, 20000);
+  }
+  // Random joints and start points, both directions.
+  std::mt19937_64 rng(arms::test::kSeed + 50);
+  long tested = 0;
+  for (long n = 0; n < arms::test::scaled(300); ++n) {
+    const arms::test::RandomJoint j = arms::test::random_joint(rng);
+    const double t = j.settings.period;
+    const double a = std::min(-j.limits.acceleration_min, j.limits.acceleration_max);
+    const double v = std::min(-j.limits.velocity_min, j.limits.velocity_max);
+    const double width = j.limits.angle_max - j.limits.angle_min;
+    const auto samples = static_cast<long>(3 * (width / (t * v) + v / (t * a)) + 200);
+    if (samples > 40000) continue;
+    const bool up = arms::test::uniform(rng, 0, 1) < 0.5;
+    const double beyond = arms::test::log_uniform(rng, 1e-6, 1e6);
+    const double command = up ? j.limits.angle_max + beyond : j.limits.angle_min - beyond;
+    const double start = arms::test::uniform(rng, j.limits.angle_min, j.limits.angle_max);
+    ASSERT_NO_FATAL_FAILURE(expect_settles_at_the_limit<double>(j.limits, j.settings, command, start, samples));
+    ++tested;
+  }
+  EXPECT_GT(tested, arms::test::scaled(300) / 4);
+}
+
+// Unlimited joints: a command beyond the range R is clamped to R and the reference drives there,
+// never freezing (float: R = 26 rad for the wheel at T = 0.5 ms). The no-overshoot mode lands
+// on R to its rounding margin (about T^2 |a| / 2 at R itself); the paper's mode, whose QP alone
+// drives an unlimited joint, swings about R in a lasting limit cycle (also in double and for
+// any step of that size on the wheel: a property of eq. (2) with w1 = w2 = 1, not of the
+// clamp), so for it only the range is checked.
+TEST(JointTrajectoryModifier, UnlimitedJointDrivesToTheRange) {
+  const JointLimits<float> lim = arms::robot::arms_joint("theta_w")->limits.cast<float>();
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    JointTrajectoryModifier<float> m(lim, {0.0005f, 1, 1, mode}, 0.0f);
+    const float range = m.range();
+    EXPECT_GT(range, 20.0f);
+    EXPECT_LT(range, 30.0f);
+    TrajectorySample<float> s;
+    for (int k = 0; k < 20000; ++k) s = m.step(1e30f);
+    EXPECT_EQ(s.status, TrajectoryStatus::kCommandOutOfRange);
+    const float t2a = 0.0005f * 0.0005f * std::fmin(-lim.acceleration_min, lim.acceleration_max);
+    if (mode == TrajectoryMode::kNoOvershoot) {
+      EXPECT_LE(std::fabs(s.theta_ref - range), 2 * t2a);
+    } else {
+      EXPECT_LE(std::fabs(s.theta_ref - range), 0.5f * range);
+    }
+    EXPECT_EQ(m.reset(2 * range), TrajectoryStatus::kCommandOutOfRange);
+    EXPECT_EQ(m.reset(-range), TrajectoryStatus::kOk);
+  }
+}
+
+// One-sided joints: the tolerance of (I1)-(I3) must mean something where a limit is infinite.
+// The reported case: [0, +inf), vmax 1000, amax 2000, command 1e9: (I2) exceeded 16 ulps of
+// max(1, |limits|) by 128x, though under 1 ulp of |theta_ref|. With S_k it holds.
+TEST(JointTrajectoryModifier, OneSidedJointMeetsTheScaledTolerance) {
+  const JointLimits<double> lim{0.0, std::numeric_limits<double>::infinity(), -1000, 1000, -2000, 2000, 10};
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    JointTrajectoryModifier<double> m(lim, {0.0005, 1, 1, mode}, 0.0);
+    std::vector<double> ref;
+    for (int k = 0; k < 40000; ++k) ref.push_back(m.step(1e9).theta_ref);
+    arms::test::Violations worst;
+    EXPECT_TRUE(satisfies_limits(lim, 0.0005, 0.0, ref, kDoubleTolUlps, &worst));
+    EXPECT_GT(ref.back(), 19000.0);  // 20 s at 1000 rad/s less the start
+    std::printf("[ one-sided ] %s: worst in ulps of S_k: angle %.2f, velocity %.2f, acceleration %.2f\n",
+                arms::to_string(mode), worst.angle, worst.velocity, worst.acceleration);
+  }
+}
+
+// On a non-finite command the reference brakes, and the sample says so.
+TEST(JointTrajectoryModifier, NonFiniteCommandSetsTheBrakingFlag) {
+  const JointLimits<double> lim = arms::robot::arms_joint("theta32")->limits;
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    JointTrajectoryModifier<double> m(lim, {0.0005, 1, 1, mode}, 0.0);
+    for (int k = 0; k < 100; ++k) (void)m.step(1.0);
+    const TrajectorySample<double> s = m.step(std::numeric_limits<double>::quiet_NaN());
+    EXPECT_EQ(s.status, TrajectoryStatus::kNonFiniteCommand);
+    EXPECT_TRUE(s.braking);
+    const JointLimits<double> wheel = arms::robot::arms_joint("theta_w")->limits;
+    JointTrajectoryModifier<double> w(wheel, {0.0005, 1, 1, mode}, 0.0);
+    (void)w.step(1.0);
+    EXPECT_TRUE(w.step(std::numeric_limits<double>::infinity()).braking);
+  }
+}
+
+TEST(JointTrajectoryModifier, DefaultConstructedReportsNotConfigured) {
+  const JointTrajectoryModifier<double> d;
+  EXPECT_EQ(d.config_error(), arms::ConfigError::kNotConfigured);
+  const JointTrajectoryModifier<float> f;
+  EXPECT_EQ(f.config_error(), arms::ConfigError::kNotConfigured);
+  EXPECT_STREQ(arms::to_string(TrajectoryStatus::kCommandOutOfRange), "command beyond the joint's range, clamped");
+}
+
+TEST(JointTrajectoryModifier, ValidationBoundsWeightsAndMagnitudes) {
+  const JointLimits<double> lim = arms::robot::arms_joint("theta32")->limits;
+  EXPECT_EQ((TrajectorySettings<double>{0.0005, 1e7, 1}.validate(lim)), arms::ConfigError::kWeightOutOfRange);
+  EXPECT_EQ((TrajectorySettings<double>{0.0005, 1, 1e-7}.validate(lim)), arms::ConfigError::kWeightOutOfRange);
+  JointLimits<double> huge = lim;
+  huge.angle_max = 1e200;
+  EXPECT_EQ(TrajectorySettings<double>{}.validate(huge), arms::ConfigError::kMagnitudeTooLarge);
+  JointLimits<float> fast{-1, 1, -1e30f, 1e30f, -1e35f, 1e35f, 1};
+  EXPECT_EQ((TrajectorySettings<float>{0.5f, 1, 1}.validate(fast)), arms::ConfigError::kMagnitudeTooLarge);
+}

@@ -10,11 +10,13 @@
 //!   (I2) vmin <= (theta_ref[k] - theta_ref[k-1]) / T <= vmax
 //!   (I3) amin <= (theta_ref[k] - 2 theta_ref[k-1] + theta_ref[k-2]) / T^2 <= amax
 //! to 16 ulps (float and double) of the scale
-//!   S_k = max(1, |finite angle limits|, |theta_ref[k]|, |theta_ref[k-1]|, |theta_ref[k-2]|)
+//!   S_k = max(1, |finite angle limits|, |theta_ref[k]|, |theta_ref[k-1]|, |theta_ref[k-2]|,
+//!             T max(|vmin|, vmax), T^2 max(|amin|, amax))
 //! in position units (T v and T^2 a), and every reference is finite. For a
-//! joint with two finite limits S_k is max(1, |limits|); with one or none it
-//! grows with the reference, never beyond the joint's range R
-//! (TrajectorySettings::range(), where T^2 |a| still spans 16 ulps).
+//! joint with two finite limits (and rates of ordinary size: T vmax below
+//! the angles) S_k is max(1, |limits|); with one or none it grows with the
+//! reference, never beyond the joint's range R (TrajectorySettings::range(),
+//! where T^2 |a| still spans 16 ulps).
 //! Why: step 1's QP rows h = 0 are (I2)-(I3) against the final references,
 //! and it is always feasible because the previous velocity is inside
 //! [vmin, vmax] (qp/rate_qp.hpp); step 2 either accepts a candidate whose
@@ -24,9 +26,10 @@
 //! Rounding: every new reference is theta_ref[k-1] + u for a step u that
 //! satisfies the rows in floating point, or a command itself; the rows'
 //! differences were formed from, and the reference is rounded to, angles of
-//! magnitude <= S_k, each rounding at most eps S_k; (I2) sums two such
-//! errors, (I3) four, the braking step adds under one ulp (braking.hpp):
-//! under 8 eps S_k in all, 16 stated. The scale is the honest one: a
+//! magnitude <= S_k, and the rows' bounds T v, T^2 a are rounded relative to
+//! themselves (<= S_k), each rounding at most eps S_k; (I2) sums a few such
+//! errors, (I3) a few more, the braking step adds under one ulp
+//! (braking.hpp): under 8 eps S_k in all, 16 stated (measured: under 1.2). The scale is the honest one: a
 //! difference of two angles is only known to an ulp of the angles, so no
 //! bound in ulps of the limits alone can hold where the reference itself is
 //! larger than every finite limit.
