@@ -147,6 +147,22 @@ class PanTiltArm {
   [[nodiscard]] Result ik(const Vector3& target, const Vector2& current,
                           std::uint8_t preferred_branch = kClosestBranch) const noexcept {
     if (!detail::all_finite(target) || !detail::all_finite(current)) return invalid(current);
+    // A target so far that its squares overflow (1e200): the same direction from the shoulder at a
+    // distance no arm reaches (1e6 x its size), then the distance to the real target without overflow.
+    {
+      const Vector3 rel = target - shoulder();
+      const Scalar span = rel.cwiseAbs().maxCoeff();
+      const Scalar far = Scalar(1e6) * std::fmax(Scalar(1), std::fabs(p_.shoulder_offset) + p_.link_length);
+      if (span > far) {
+        Result near = ik(shoulder() + rel * (far / span), current, preferred_branch);
+        if (near.status == IkStatus::kOk) near.status = IkStatus::kUnreachable;
+        const Vector3 miss = fk(near.q) - target;
+        const Scalar worst = miss.cwiseAbs().maxCoeff();
+        near.error = worst > Scalar(0) ? std::fmin(worst * (miss / worst).norm(), std::numeric_limits<Scalar>::max())
+                                       : Scalar(0);
+        return near;
+      }
+    }
     const Vector3 v = p_.mount_rotation.transpose() * (target - shoulder());
     const Scalar rho = v.norm();
     Result out;
@@ -170,10 +186,13 @@ class PanTiltArm {
   //! `error` is then the angle between the reached and the requested direction, rad.
   [[nodiscard]] Result ik_direction(const Vector3& direction, const Vector2& current,
                                     std::uint8_t preferred_branch = kClosestBranch) const noexcept {
-    if (!detail::all_finite(direction) || !detail::all_finite(current) || !(direction.norm() > Scalar(0))) {
+    // Scaled by its largest component first: the norm of a direction of 1e200 (or 1e-200) would
+    // overflow (underflow) though the direction is valid.
+    const Scalar span = detail::all_finite(direction) ? direction.cwiseAbs().maxCoeff() : Scalar(0);
+    if (!detail::all_finite(direction) || !detail::all_finite(current) || !(span > Scalar(0))) {
       return invalid(current);
     }
-    const Vector3 u = p_.mount_rotation.transpose() * direction.normalized();
+    const Vector3 u = p_.mount_rotation.transpose() * (direction / span).normalized();
     Result out = ik_direction_mount(u, current, preferred_branch);
     if (out.status == IkStatus::kJointLimit) {
       const Vector3 reached = pointing_mount(geometric(out.q));

@@ -195,6 +195,25 @@ class WheelArm {
       out.heading_error = std::numeric_limits<Scalar>::infinity();
       return out;
     }
+    // A target so far that its squares overflow (1e200: r^2 = inf, then inf * 0 = NaN): solve for the
+    // point in the same direction from the mount at a distance no arm reaches (1e6 x its size), then
+    // report the distance to the real target, formed without overflow (capped at the largest finite).
+    {
+      const Vector3 rel = target.position - p_.mount_position;
+      const Scalar span = rel.cwiseAbs().maxCoeff();
+      const Scalar far = Scalar(1e6) * std::fmax(Scalar(1), std::fabs(p_.lateral_offset) + p_.thigh + p_.shank + p_.wheel_radius);
+      if (span > far) {
+        Target pulled = target;
+        pulled.position = p_.mount_position + rel * (far / span);
+        Result near = ik(pulled, current, preferred_branch);
+        if (near.status == IkStatus::kOk) near.status = IkStatus::kUnreachable;
+        const Vector3 miss = fk(near.q).position - target.position;
+        const Scalar worst = miss.cwiseAbs().maxCoeff();
+        near.error = worst > Scalar(0) ? std::fmin(worst * (miss / worst).norm(), std::numeric_limits<Scalar>::max())
+                                       : Scalar(0);
+        return near;
+      }
+    }
     using std::cos;
     using std::sin;
     const Scalar scale = p_.thigh + p_.shank + std::fabs(p_.lateral_offset);

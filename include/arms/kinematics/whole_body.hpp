@@ -301,6 +301,57 @@ class WholeBody {
   //!       step solves (one 6x6 factorisation and at most 3 bordered rows each; header comment).
   [[nodiscard]] Result solve(const Contacts& contacts, const Target& target, const Pose& start_pose,
                              const Joints& start_q) const noexcept {
+    // Far inputs (any finite value, e.g. 1e200, whose squares overflow): solve with each far point
+    // pulled in along its direction from the start pose to 1e6 m (no arm reaches that) and the
+    // pointing scaled by its largest component, then report the distances to the real points,
+    // formed without overflow (capped at the largest finite).
+    if (detail::all_finite(target.position) && detail::all_finite(target.pointing) && start_pose.finite() &&
+        detail::all_finite(contacts.wheel) && detail::all_finite(contacts.foot2) && detail::all_finite(contacts.foot3)) {
+      const Vector3 origin = start_pose.translation();
+      constexpr Scalar kFar = Scalar(1e6);
+      bool far = false;
+      const auto pull = [&](const Vector3& point) noexcept -> Vector3 {
+        const Vector3 rel = point - origin;
+        const Scalar span = rel.cwiseAbs().maxCoeff();
+        if (!(span > kFar)) return point;
+        far = true;
+        return origin + rel * (kFar / span);
+      };
+      const auto distance = [](const Vector3& a, const Vector3& b) noexcept {
+        const Vector3 miss = a - b;
+        const Scalar worst = miss.cwiseAbs().maxCoeff();
+        return worst > Scalar(0) ? std::fmin(worst * (miss / worst).norm(), std::numeric_limits<Scalar>::max())
+                                 : Scalar(0);
+      };
+      Target near_target = target;
+      Contacts near_contacts = contacts;
+      near_target.position = pull(target.position);
+      near_contacts.wheel = pull(contacts.wheel);
+      near_contacts.foot2 = pull(contacts.foot2);
+      near_contacts.foot3 = pull(contacts.foot3);
+      const Scalar pointing_span = target.pointing.cwiseAbs().maxCoeff();
+      const bool rescale = pointing_span > Scalar(0) && (pointing_span > kFar || pointing_span < Scalar(1) / kFar);
+      if (rescale) near_target.pointing = target.pointing / pointing_span;
+      if (far || rescale) {
+        Result near = solve(near_contacts, near_target, start_pose, start_q);
+        if (far && near.status == WholeBodyStatus::kOk) near.status = WholeBodyStatus::kClosest;
+        const EndEffector reached = end_effector(near.pose, near.q.template segment<2>(9));
+        near.position_error = distance(reached.position, target.position);
+        // The contacts: the distance to the pulled-in point plus how far it was pulled (triangle
+        // inequality; exact to the rounding of the far distance).
+        Scalar pulled = Scalar(0);
+        pulled = std::fmax(pulled, distance(near_contacts.wheel, contacts.wheel));
+        pulled = std::fmax(pulled, distance(near_contacts.foot2, contacts.foot2));
+        pulled = std::fmax(pulled, distance(near_contacts.foot3, contacts.foot3));
+        if (pulled > Scalar(0)) {
+          near.contact_error = std::fmin(near.contact_error + pulled, std::numeric_limits<Scalar>::max());
+          if (near.status == WholeBodyStatus::kOk || near.status == WholeBodyStatus::kClosest) {
+            near.status = WholeBodyStatus::kContactsUnreachable;
+          }
+        }
+        return near;
+      }
+    }
     Result out;
     out.pose = start_pose;
     const Scalar pointing_norm = target.pointing.norm();
