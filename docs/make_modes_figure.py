@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
 """Draws docs/figures/modes.png: the paper's trajectory mode against the
-no-overshoot mode (issue 6), from the CSV files written by examples/modes
+no-overshoot mode, from the CSV files written by examples/modes
 (arms_modes).
 
     arms_modes /tmp/modes
@@ -27,9 +27,9 @@ PANELS = [
     ("sine 3 rad 1 Hz (beyond vmax)", "sine 3 rad, 1 Hz (18.8 rad/s > vmax)"),
 ]
 
-# Reported in issue 6 for the peers (not measured here).
+# The peers' figures come from a review of the library (not measured here).
 PEERS = [
-    "Peers, as reported in issue 6 (not measured here):",
+    "Peers, figures from a review (not measured here):",
     "  Ruckig: no overshoot, but 0.059 rad RMS on a feasible 1 Hz sine fed as positions only",
     "  libfranka limitRate: overshoots steps by 34-344 %",
 ]
@@ -127,7 +127,7 @@ def main():
             "angle limits far away; time-optimal rest-to-rest 1 rad: 0.141 s (200), 0.074 s (2000).\n"
             "Settling and landing are measured from the command's change; 'landed exactly' = theta_ref equals the "
             "command bit for bit from then on.", transform=notes.transAxes, fontsize=9, va="top")
-    fig.suptitle("Trajectory modes: the paper's eq. (1)-(3) against the no-overshoot mode (issue 6)", fontsize=12,
+    fig.suptitle("Trajectory modes: the paper's eq. (1)-(3) against the no-overshoot mode", fontsize=12,
                  y=0.985)
     fig.savefig(sys.argv[2], dpi=90)
 

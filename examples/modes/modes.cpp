@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! arms_modes: the paper's trajectory mode against the no-overshoot mode
-//! (issue 6) on the scenarios of docs/figures/modes.png, written as CSV.
+//! on the scenarios of docs/figures/modes.png, written as CSV.
 //!
 //!   arms_modes [output directory]        (default: the current directory)
 //!
@@ -13,8 +13,8 @@
 //! Then: /usr/bin/python3 docs/make_modes_figure.py <that directory> docs/figures/modes.png
 //!
 //! The joint has theta32's rates (14.97 rad/s, 200 rad/s^2 unless stated) and
-//! its angle limits moved far away (+-100 rad), T = 0.5 ms, w1 = w2 = 1: the
-//! setting of issue 6, so that only step 1 and the target lookahead act.
+//! its angle limits moved far away (+-100 rad), T = 0.5 ms, w1 = w2 = 1, so
+//! that only step 1 and the target lookahead act.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -121,7 +121,25 @@ void track(const Output& out, const char* scenario, const std::vector<double>& c
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: arms_modes [DIRECTORY]   (default: the current directory)\n"
+    "\n"
+    "Runs the paper's trajectory mode and the no-overshoot mode on steps, ramps and sines\n"
+    "(theta32's rates, angle limits +-100 rad, T = 0.5 ms) and writes into DIRECTORY:\n"
+    "  modes_traces.csv   scenario,t,cmd,paper,no_overshoot (rad; t in s), every second sample\n"
+    "  modes_metrics.csv  scenario,metric,unit,paper,no_overshoot (overshoot, settling, RMS)\n"
+    "The figure: /usr/bin/python3 docs/make_modes_figure.py DIRECTORY docs/figures/modes.png\n"
+    "Exit status: 0, or 2 for bad usage or a DIRECTORY that cannot be written.\n";
+
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (argc > 2 || (argc == 2 && argv[1][0] == '-')) {
+    std::fprintf(stderr, "arms_modes: unexpected argument \"%s\"\n%s", argv[argc > 2 ? 2 : 1], kUsage);
+    return 2;
+  }
   const std::string dir = argc > 1 ? argv[1] : ".";
   Output out{std::fopen((dir + "/modes_traces.csv").c_str(), "w"),
              std::fopen((dir + "/modes_metrics.csv").c_str(), "w")};
@@ -132,7 +150,7 @@ int main(int argc, char** argv) {
   std::fprintf(out.traces, "scenario,t,cmd,paper,no_overshoot\n");
   std::fprintf(out.metrics, "scenario,metric,unit,paper,no_overshoot\n");
 
-  // 1 rad steps at t = 0.05 s (issue 6's table), over 12 s: the paper's mode
+  // 1 rad steps at t = 0.05 s (the README's table), over 12 s: the paper's mode
   // needs seconds to settle. The first 0.8 s are plotted.
   constexpr std::size_t kStart = 100;
   constexpr std::size_t kPlot = 1600;

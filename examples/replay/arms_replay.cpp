@@ -101,9 +101,12 @@ void print_help() {
       "(velocity/acceleration QP) and step 2 (angle-limit lookahead), paper eq. (1)-(3).\n"
       "The reference theta_ref lags the command by two samples.\n"
       "\n"
-      "Input:  CSV with a header row. Column cmd (rad) is required, t (s) is optional,\n"
-      "        other columns are ignored. One row per sample period T. nan and inf in\n"
-      "        cmd are data: the modifier brakes (status 3).\n"
+      "Input:  CSV with a header row and at least one data row. Column cmd (rad) is\n"
+      "        required, t (s) is optional, other columns are ignored; a row has at most\n"
+      "        as many fields as the header. One row per sample period T: t is copied\n"
+      "        to the output, not used for timing, and must be finite and strictly\n"
+      "        increasing. nan and inf in cmd are data: the modifier brakes (status 3);\n"
+      "        a number beyond the range of double (1e400) is an error.\n"
       "Output: CSV t,cmd,phi_ref,theta_ref,velocity,acceleration,active_rows,modified,\n"
       "        braking,status (t from the input, or k*T; velocity rad/s and acceleration\n"
       "        rad/s^2 of theta_ref by backward differences; active_rows a bit mask;\n"
@@ -176,8 +179,9 @@ void print_help() {
 //! The value of a numeric option (nan and inf parse; validate() judges them).
 double option_number(std::string_view option, std::string_view value) {
   double number = 0.0;
-  if (!csv::parse_double(value, number)) {
-    throw UserError{"option --" + std::string(option) + ": \"" + std::string(value) + "\" is not a number"};
+  const csv::NumberError error = csv::parse_number(value, number);  // as given: " 0.5" is no number
+  if (error != csv::NumberError::kNone) {
+    throw UserError{"option --" + std::string(option) + ": " + csv::printable(value) + " " + csv::to_string(error)};
   }
   return number;
 }
@@ -571,19 +575,26 @@ Row parse_row(std::string_view line, std::size_t line_number, const Header& head
   std::size_t column = 0;
   for (std::size_t begin = 0;; ++column) {
     const std::size_t comma = line.find(',', begin);
-    const std::string_view field = line.substr(begin, comma - begin);
+    if (column == header.names.size()) {
+      // More fields than the header names: a decimal comma ("0,1,5" under "t,cmd") or a
+      // shifted row would otherwise be misread silently.
+      std::size_t fields = column + 1;
+      for (std::size_t c = comma; c != std::string_view::npos; c = line.find(',', c + 1)) ++fields;
+      throw UserError{"line " + std::to_string(line_number) + ": " + std::to_string(fields) +
+                      " fields, the header has " + std::to_string(header.names.size()) +
+                      " (a decimal comma? the separator is ',' and the decimal point '.')"};
+    }
+    const std::string_view field = csv::trim(line.substr(begin, comma - begin));
     const bool theta = read_theta && column == header.theta;
     if (column == header.cmd || column == header.t || theta) {
       double& value = column == header.cmd ? row.cmd : (theta ? row.theta : row.t);
-      if (csv::trim(field).empty()) throw fail(column, "empty");
-      if (!csv::parse_double(field, value)) {
-        throw fail(column, "\"" + std::string(csv::trim(field)) + "\" is not a number");
-      }
+      const csv::NumberError error = csv::parse_number(field, value);
+      if (error == csv::NumberError::kEmpty) throw fail(column, "empty");
+      if (error != csv::NumberError::kNone) throw fail(column, csv::printable(field) + " " + csv::to_string(error));
     }
     if (comma == std::string_view::npos) break;
     begin = comma + 1;
   }
-  // Extra fields (a trailing comma) are tolerated, missing ones are not.
   if (column + 1 < header.names.size()) {
     throw fail(column + 1, "missing (the row has " + std::to_string(column + 1) + " of " +
                                std::to_string(header.names.size()) + " fields)");
@@ -723,6 +734,9 @@ void replay_rows(const arms::JointLimits<double>& limits, const arms::Trajectory
     ++line_number;
     have_header = !csv::trim(line).empty();
   }
+  if (!have_header && reader.failed()) {
+    throw UserError{"line " + std::to_string(line_number + 1) + ": read error: " + reader.error()};
+  }
   if (!have_header) throw UserError{"line 1: empty input, expected a header row with a column \"cmd\""};
   const Header header = parse_header(line, line_number);
   const bool open_loop = control.enabled && !control.closed_loop;
@@ -731,8 +745,12 @@ void replay_rows(const arms::JointLimits<double>& limits, const arms::Trajectory
                     ": --controller psmc needs the measured angle: a column \"theta\" in the input (open loop) "
                     "or --plant mock (closed loop)"};
   }
-  writer.text("t,cmd,phi_ref,theta_ref,velocity,acceleration,active_rows,modified,braking,status");
-  writer.text(control.enabled ? (control.closed_loop ? ",tau,proxy,theta\n" : ",tau,proxy\n") : "\n");
+  // The output header goes out with the first data row: an input without data rows is an error
+  // (exit 2) with nothing written.
+  const auto write_header = [&] {
+    writer.text("t,cmd,phi_ref,theta_ref,velocity,acceleration,active_rows,modified,braking,status");
+    writer.text(control.enabled ? (control.closed_loop ? ",tau,proxy,theta\n" : ",tau,proxy\n") : "\n");
+  };
 
   // Built at the first sample: the joint starts at rest at cmd[0] clamped into
   // the angle limits (0 when cmd[0] is not finite). With a controller, at
@@ -741,11 +759,27 @@ void replay_rows(const arms::JointLimits<double>& limits, const arms::Trajectory
   std::optional<arms::JointTrajectoryModifier<double>> joint;
   std::optional<arms::JointController<double>> controller;
   std::optional<arms::sim::JointPlant<double>> plant;
-  for (std::size_t k = 0; reader.next(line);) {
+  double previous_t = 0.0;
+  std::size_t k = 0;
+  while (reader.next(line)) {
     ++line_number;
     if (csv::trim(line).empty()) continue;
     const Row row = parse_row(line, line_number, header, open_loop);
     const bool first = !joint && !controller;
+    if (header.t) {
+      // The t column is copied to the output, never used for timing (one row is one period T),
+      // but a time column that is not finite and strictly increasing is a broken log.
+      if (!std::isfinite(row.t)) {
+        throw UserError{"line " + std::to_string(line_number) + ", field \"t\": " + to_text(row.t) +
+                        " is not a finite time"};
+      }
+      if (!first && !(row.t > previous_t)) {
+        throw UserError{"line " + std::to_string(line_number) + ", field \"t\": " + to_text(row.t) +
+                        " does not increase (the previous row's t is " + to_text(previous_t) + ")"};
+      }
+      previous_t = row.t;
+    }
+    if (first) write_header();
     const double start = std::clamp(std::isfinite(row.cmd) ? row.cmd : 0.0, limits.angle_min, limits.angle_max);
     if (first && !control.enabled) joint.emplace(limits, settings, start);
     if (first && control.enabled) {
@@ -786,7 +820,12 @@ void replay_rows(const arms::JointLimits<double>& limits, const arms::Trajectory
     summary.add(row.cmd, s);
     ++k;
   }
-  if (reader.failed()) throw UserError{"line " + std::to_string(line_number + 1) + ": read error"};
+  if (reader.failed()) {
+    throw UserError{"line " + std::to_string(line_number + 1) + ": read error: " + reader.error()};
+  }
+  if (k == 0) {
+    throw UserError{"line " + std::to_string(line_number) + ": no data rows after the header (one row per sample)"};
+  }
 }
 
 //! Reads commands from `in`, writes one row per sample to `out`.

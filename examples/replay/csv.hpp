@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! Small, fast CSV plumbing for arms_replay (not part of the library): a
+//! Small, fast CSV plumbing for the command-line tools (not part of the library): a
 //! chunked line reader, field trimming, number parsing that accepts nan/inf,
 //! and a buffered writer that prints doubles so that they round-trip.
 //!
@@ -9,6 +9,7 @@
 //! std::to_chars for the numbers (no locale, no allocation).
 #pragma once
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -30,24 +31,77 @@ namespace csv {
   return text;
 }
 
-//! Parses a whole (trimmed) field as a double: decimal or exponent notation
-//! with an optional sign, and nan, inf, infinity in any case.
-//! @return false when the field is empty or anything is left over ("1.5x").
-[[nodiscard]] inline bool parse_double(std::string_view text, double& value) {
-  text = trim(text);
-  // from_chars takes no leading '+'; strtod does, so accept it too (but not "+-1").
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
-  if (text.empty()) return false;
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ptr != end) return false;
-  if (ec == std::errc::result_out_of_range) {
-    // from_chars leaves `value` untouched on overflow/underflow; strtod's
-    // answer (+-inf, or the rounded tiny value) is what a user expects.
-    value = std::strtod(std::string(text).c_str(), nullptr);
-    return true;
+//! Why a text is not a number (parse_number()).
+enum class NumberError {
+  kNone = 0,     ///< parsed
+  kEmpty,        ///< nothing to parse
+  kNotANumber,   ///< not the whole text is a decimal number ("1.5x", "0x1p-2", " 0.5", "1,5")
+  kOutOfRange,   ///< a decimal number beyond the range of double ("1e400"); a tiny one rounds, as strtod does
+};
+
+//! What `error` says, for messages: "is not a number", "is out of the range of double".
+[[nodiscard]] inline const char* to_string(NumberError error) noexcept {
+  switch (error) {
+    case NumberError::kNone: return "is a number";
+    case NumberError::kEmpty: return "is empty";
+    case NumberError::kNotANumber: return "is not a number";
+    case NumberError::kOutOfRange: return "is out of the range of double";
   }
-  return ec == std::errc();
+  return "is not a number";
+}
+
+//! The one number parser of every tool (CSV fields after trim(), option values as given):
+//! the WHOLE text must be a decimal or exponent number with an optional sign, or nan, inf,
+//! infinity in any case. No spaces, no hexadecimal, no locale. A number beyond the range of
+//! double is an error (kOutOfRange), never a silent inf; one below the smallest subnormal
+//! rounds (to 0 or a subnormal), as strtod does.
+[[nodiscard]] inline NumberError parse_number(std::string_view text, double& value) {
+  // from_chars takes no leading '+'; strtod does, so accept it too (but not "+-1" or "++1").
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
+  if (text.empty()) return NumberError::kEmpty;
+  const char* const end = text.data() + text.size();
+  double parsed = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, parsed, std::chars_format::general);
+  if (ptr != end || (ec != std::errc() && ec != std::errc::result_out_of_range)) return NumberError::kNotANumber;
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves `parsed` untouched then; strtod says which way (the text is a plain
+    // decimal number here, so strtod reads all of it): +-inf is overflow, anything else rounds.
+    const double rounded = std::strtod(std::string(text).c_str(), nullptr);
+    if (std::isinf(rounded)) return NumberError::kOutOfRange;
+    parsed = rounded;
+  }
+  value = parsed;
+  return NumberError::kNone;
+}
+
+//! parse_number() of the trimmed field: true when it is a number.
+[[nodiscard]] inline bool parse_double(std::string_view text, double& value) {
+  return parse_number(trim(text), value) == NumberError::kNone;
+}
+
+//! `text` for an error message: quoted, control bytes and NUL as \xNN (so that a message is
+//! never cut short), a backslash and a quote escaped, and cut after 40 bytes with the length
+//! said ("\"1000...\" (10000001 bytes)").
+[[nodiscard]] inline std::string printable(std::string_view text) {
+  constexpr std::size_t kShown = 40;
+  std::string out = "\"";
+  for (std::size_t i = 0; i < text.size() && i < kShown; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\\' || c == '"') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20 || c == 0x7F) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xF];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  out += '"';
+  if (text.size() > kShown) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
 }
 
 //! Reads a file line by line through one reused buffer (1 MiB at a time).
@@ -77,8 +131,11 @@ class LineReader {
     }
   }
 
-  //! True when reading failed (as opposed to reaching the end).
+  //! True when reading failed (as opposed to reaching the end), e.g. the input is a directory.
   [[nodiscard]] bool failed() const { return std::ferror(file_) != 0; }
+
+  //! Why reading failed ("Is a directory"), when failed().
+  [[nodiscard]] const char* error() const { return std::strerror(errno_ != 0 ? errno_ : EIO); }
 
  private:
   //! Moves the unfinished line to the front (growing the buffer if that line
@@ -89,7 +146,9 @@ class LineReader {
     begin_ = 0;
     end_ = rest;
     if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());
+    errno = 0;
     const std::size_t count = std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, file_);
+    if (count == 0 && std::ferror(file_) != 0) errno_ = errno;
     end_ += count;
     at_eof_ = count == 0;
   }
@@ -99,6 +158,7 @@ class LineReader {
   std::size_t begin_ = 0;  // first unread byte
   std::size_t end_ = 0;    // one past the last byte read
   bool at_eof_ = false;
+  int errno_ = 0;  // of the failed read
 };
 
 //! Writes CSV rows through a 1 MiB buffer. Fields are separated by commas;

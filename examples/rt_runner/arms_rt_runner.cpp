@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! arms_rt_runner: the ARMS controller of the paper's Fig. 3 on two periodic
-//! threads against a board backend (issue 5, section 4).
+//! threads against a board backend.
 //!
 //!  * servo thread, 4 kHz (Tc = 0.25 ms): read the 12 encoders, take the newest
 //!    reference frame, PSMC of 12 motors (robot::RobotServo), write 12 torques,
@@ -17,6 +17,7 @@
 //! with a warning otherwise; the CSV log is streamed through a wait-free ring by
 //! the main thread at normal priority; deadlines are absolute
 //! (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME). Run --help for the usage.
+#include <array>
 #include <atomic>
 #include <csignal>
 #include <cmath>
@@ -24,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -41,6 +43,7 @@
 #include "drivers/mock_board.hpp"
 #include "drivers/watchdog.hpp"
 #include "periodic.hpp"
+#include "../replay/csv.hpp"
 
 namespace {
 
@@ -71,7 +74,10 @@ options:
   --help              this text
 
 At exit it prints, per thread, the wake-up latency (min, median, p99, max, us)
-and the overruns, then the log's path. The log has one row per logged servo
+and the overruns; then per motor and fault bit that was ever set (robot::fault
+names, e.g. torque_saturated) the number of servo samples it was set in and
+the first time (or "faults: none"); then the log's path. Fault bits do not
+change the exit status. The log has one row per logged servo
 sample: t (s since start), seq (the reference frame used), board (board
 status), then per motor M in theta11 theta12 theta13 theta21 theta22 theta23
 theta31 theta32 theta33 theta41 theta42 theta_w: M_ref (held reference, rad),
@@ -98,10 +104,13 @@ struct Options {
   std::exit(2);
 }
 
+//! The tools' one number parser (csv::parse_number: the whole text, decimal, no spaces, no
+//! hexadecimal), finite.
 bool parse_number(const std::string& text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(out);
+  double value = 0.0;
+  if (csv::parse_number(text, value) != csv::NumberError::kNone || !std::isfinite(value)) return false;
+  out = value;
+  return true;
 }
 
 Options parse_options(int argc, char** argv) {
@@ -155,6 +164,11 @@ arms::motion::Scenario load_scenario(const Options& o) {
       std::exit(1);
     }
     return demo.scenario;
+  }
+  // A directory opens as a stream but fails on the first read: refuse what is not a regular file.
+  std::error_code error;
+  if (std::filesystem::exists(o.scenario, error) && !std::filesystem::is_regular_file(o.scenario, error)) {
+    usage_error("--scenario: cannot read '" + o.scenario + "': not a regular file");
   }
   std::ifstream in(o.scenario);
   if (!in) usage_error("--scenario: cannot open '" + o.scenario + "'");
@@ -238,6 +252,49 @@ void print_stats(const char* name, double rate_hz, const arms_rt::PeriodStats& s
   std::printf(" %10.1f %10.1f %10.1f %10.1f\n", us(s.quantile(0.0)), us(s.quantile(0.5)), us(s.quantile(0.99)),
               us(s.quantile(1.0)));
 }
+
+//! The name of fault bit `bit` (robot::fault), "bit_N" for one without a name. The only place that
+//! knows how the names are looked up.
+std::string fault_name(std::size_t bit) {
+  const auto& names = arms::robot::fault::kNames;
+  return bit < names.size() ? std::string(names[bit]) : "bit_" + std::to_string(bit);
+}
+
+//! Per motor and fault bit: in how many servo samples it was set, and the first one (filled by
+//! the servo thread, read after it has joined; fixed size, no allocation).
+struct FaultSummary {
+  static constexpr std::size_t kBits = 8 * sizeof(arms::robot::FaultMask);
+  std::array<std::array<std::uint64_t, kBits>, kJointCount> count{};
+  std::array<std::array<std::uint64_t, kBits>, kJointCount> first{};  // servo sample index
+
+  void add(std::uint64_t sample, const std::array<arms::robot::FaultMask, kJointCount>& faults) noexcept {
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      for (arms::robot::FaultMask m = faults[j]; m != 0; m &= m - 1) {  // each set bit
+        std::size_t bit = 0;
+        while (((m >> bit) & 1u) == 0) ++bit;
+        if (count[j][bit]++ == 0) first[j][bit] = sample;
+      }
+    }
+  }
+
+  //! One line per motor and bit that was set: "theta32  torque_saturated  123 samples (0.5 %), first at 1.2345 s".
+  void print(double tc, std::uint64_t samples) const {
+    std::size_t lines = 0;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      for (std::size_t bit = 0; bit < kBits; ++bit) {
+        if (count[j][bit] == 0) continue;
+        if (lines++ == 0) std::printf("faults (servo samples with the bit set, of %llu; robot::fault):\n",
+                                      static_cast<unsigned long long>(samples));
+        const std::string name(arms::robot::kArmsJoints[j].name);
+        std::printf("  %-8s %-21s %9llu (%5.1f %%), first at %.4f s\n", name.c_str(), fault_name(bit).c_str(),
+                    static_cast<unsigned long long>(count[j][bit]),
+                    samples == 0 ? 0.0 : 100.0 * static_cast<double>(count[j][bit]) / static_cast<double>(samples),
+                    static_cast<double>(first[j][bit]) * tc);
+      }
+    }
+    if (lines == 0) std::printf("faults: none\n");
+  }
+};
 
 std::atomic<bool> g_stop{false};
 
@@ -339,6 +396,8 @@ int main(int argc, char** argv) {
   };
   std::string servo_warning, trajectory_warning, watchdog_warning;
   std::atomic<bool> servo_done{false};  // the servo thread has written its last torque
+  FaultSummary fault_summary;            // written by the servo thread only
+  std::uint64_t servo_samples = 0;       // likewise
 
   // The watchdog: SCHED_FIFO above the servo, polling every 1 ms on absolute deadlines.
   std::thread watchdog_thread([&] {
@@ -384,6 +443,8 @@ int main(int argc, char** argv) {
       servo.control(angle, out);
       const arms::drivers::BoardStatus written = board.write(out.torque);
       watchdog.kick();
+      fault_summary.add(k, out.faults);
+      servo_samples = k + 1;
       if (k % static_cast<std::uint64_t>(options.log_every) == 0) {
         LogRow row;
         row.t = static_cast<double>(k) * Tc;
@@ -428,6 +489,7 @@ int main(int argc, char** argv) {
               "min_us", "median_us", "p99_us", "max_us");
   print_stats("servo", 1.0 / Tc, servo_stats);
   print_stats("trajectory", 1.0 / T, trajectory_stats);
+  fault_summary.print(Tc, servo_samples);
   log_file.flush();
   if (!log_file) {
     std::cerr << "arms_rt_runner: writing the log '" << options.log << "' failed\n";

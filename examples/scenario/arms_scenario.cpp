@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -19,6 +20,7 @@
 
 #include "arms/kinematics.hpp"
 #include "arms/motion.hpp"
+#include "../replay/csv.hpp"
 
 namespace {
 
@@ -63,6 +65,7 @@ std::vector<Command> commands(Settings& s) {
     c.push_back(stand);
     stand.name = "stand-down";
     stand.help = "torso down on Arms 1-3, contacts fixed";
+    stand.options.back().help = "time to stand down";  // the same field, s.stand.duration
     c.push_back(stand);
   }
   {
@@ -119,7 +122,8 @@ void usage(std::ostream& out) {
   Settings s;
   out << "usage: arms_scenario NAME [--option value ...]   (scenario CSV on stdout)\n"
          "       arms_scenario --check FILE                 (parse FILE, sample it every 0.5 ms through each\n"
-         "                                                   arm's IK; line/field of the first error)\n"
+         "                                                   arm's IK; line/field of the first error;\n"
+         "                                                   scenarios up to 3600 s, longer ones: exit 2)\n"
          "Names and options (defaults in brackets):\n";
   for (const Command& c : commands(s)) {
     out << "  " << c.name << ": " << c.help << "\n";
@@ -130,8 +134,18 @@ void usage(std::ostream& out) {
   out << "Exit status: 0 ok, 1 generator or check failed, 2 bad usage or malformed file.\n";
 }
 
+//! The longest scenario --check samples, s (7.2 million samples of 0.5 ms, a few seconds).
+constexpr double kCheckMaxDuration = 3600.0;
+
 // Samples the scenario every 0.5 ms through each arm's IK (tracking from motion::nominal_joints()).
 int check(const char* path) {
+  // A directory opens as a stream but fails on the first read (and the parser's stream would
+  // throw): refuse anything that is not a regular file first.
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
+    std::cerr << "arms_scenario: cannot read " << path << ": not a regular file\n";
+    return 2;
+  }
   std::ifstream in(path);
   if (!in) {
     std::cerr << "arms_scenario: cannot open " << path << "\n";
@@ -155,6 +169,14 @@ int check(const char* path) {
   const double rate_max = robot::arms_joint(robot::Joint::kTheta11).limits.velocity_max;
   const double wheel_max = robot::arms_joint(robot::Joint::kWheel).limits.velocity_max;
   double worst_rate = 0.0, worst_wheel = 0.0;
+  // The check samples every dt: its cost is bounded by refusing what it cannot sample in a few
+  // seconds (about 0.5 us per sample), before converting the count (a double beyond `long` would
+  // be undefined behaviour).
+  if (!(scenario.duration() <= kCheckMaxDuration) || !std::isfinite(scenario.start_time())) {
+    std::cerr << path << ": the scenario lasts " << scenario.duration() << " s; --check samples at most "
+              << kCheckMaxDuration << " s (" << kCheckMaxDuration / dt << " samples): split it\n";
+    return 2;
+  }
   const long n = static_cast<long>(std::floor(scenario.duration() / dt)) + 1;
   for (long i = 0; i < n; ++i) {
     const double t = scenario.start_time() + static_cast<double>(i) * dt;
@@ -194,6 +216,7 @@ int check(const char* path) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
+    std::cerr << "arms_scenario: missing NAME (a generator, see below) or --check FILE\n\n";
     usage(std::cerr);
     return 2;
   }
@@ -209,8 +232,8 @@ int main(int argc, char** argv) {
     }
     return check(argv[2]);
   }
-  Settings s;
-  std::vector<Command> all = commands(s);
+  Settings defaults;
+  const std::vector<Command> all = commands(defaults);
   const Command* command = nullptr;
   for (const Command& c : all) {
     if (c.name == first) command = &c;
@@ -219,7 +242,14 @@ int main(int argc, char** argv) {
     std::cerr << "arms_scenario: unknown name '" << first << "' (see --help)\n";
     return 2;
   }
-  std::string invocation = "arms_scenario " + command->name;
+  const std::string& name = command->name;
+  struct Given {
+    std::string option;  // without "--"
+    std::string text;    // as typed
+    double value;
+  };
+  std::vector<Given> given;
+  std::string invocation = "arms_scenario " + name;
   for (int i = 2; i < argc; i += 2) {
     const std::string_view arg = argv[i];
     const Option* option = nullptr;
@@ -229,44 +259,76 @@ int main(int argc, char** argv) {
       }
     }
     if (option == nullptr) {
-      std::cerr << "arms_scenario: unknown option '" << arg << "' for " << command->name << " (see --help)\n";
+      std::cerr << "arms_scenario: unknown option '" << arg << "' for " << name << " (see --help)\n";
       return 2;
     }
     if (i + 1 >= argc) {
       std::cerr << "arms_scenario: " << arg << " needs a value\n";
       return 2;
     }
-    char* end = nullptr;
-    const double value = std::strtod(argv[i + 1], &end);
-    if (end == argv[i + 1] || *end != '\0' || !std::isfinite(value)) {
-      std::cerr << "arms_scenario: " << arg << " needs a finite number, got '" << argv[i + 1] << "'\n";
+    double value = 0.0;
+    if (csv::parse_number(argv[i + 1], value) != csv::NumberError::kNone || !std::isfinite(value)) {
+      std::cerr << "arms_scenario: " << arg << " needs a finite number, got " << csv::printable(argv[i + 1]) << "\n";
       return 2;
     }
-    *option->value = value;
+    if (option->name == "cycles" && !(std::fabs(value) < 1e9 && value == std::floor(value))) {
+      std::cerr << "arms_scenario: --cycles needs an integer, got " << csv::printable(argv[i + 1]) << "\n";
+      return 2;
+    }
+    given.push_back({option->name, argv[i + 1], value});
     invocation += " ";
     invocation += arg;
     invocation += " ";
     invocation += argv[i + 1];
   }
-  s.walk.cycles = static_cast<int>(std::lround(s.walk_cycles));
-  if (static_cast<double>(s.walk.cycles) != s.walk_cycles) {
-    std::cerr << "arms_scenario: --cycles needs an integer\n";
-    return 2;
-  }
-  motion::Generated g;
-  const std::string& name = command->name;
-  if (name == "stand-up") g = motion::stand_up(s.stand);
-  if (name == "stand-down") g = motion::stand_down(s.stand);
-  if (name == "drive") g = motion::drive(s.drive);
-  if (name == "walk") g = motion::walk(s.walk);
-  if (name == "drive-grasp") g = motion::drive_grasp(s.grasp);
-  if (name == "pick-bag") {
-    s.bag.approach.x() = s.bag.grasp.x();
-    s.bag.lifted.x() = s.bag.grasp.x();
-    g = motion::pick_bag(s.bag);
-  }
-  if (name == "demo") g = motion::demo();
+  // The generator with the given options, except given[skip] (left at its default).
+  const auto generate = [&](std::size_t skip) {
+    Settings s;
+    std::vector<Command> mine = commands(s);
+    for (std::size_t k = 0; k < given.size(); ++k) {
+      if (k == skip) continue;
+      for (const Command& c : mine) {
+        if (c.name != name) continue;
+        for (const Option& o : c.options) {
+          if (o.name == given[k].option) *o.value = given[k].value;
+        }
+      }
+    }
+    s.walk.cycles = static_cast<int>(s.walk_cycles);  // an integer below 1e9: checked above
+    if (name == "stand-up") return motion::stand_up(s.stand);
+    if (name == "stand-down") return motion::stand_down(s.stand);
+    if (name == "drive") return motion::drive(s.drive);
+    if (name == "walk") return motion::walk(s.walk);
+    if (name == "drive-grasp") return motion::drive_grasp(s.grasp);
+    if (name == "pick-bag") {
+      s.bag.approach.x() = s.bag.grasp.x();
+      s.bag.lifted.x() = s.bag.grasp.x();
+      return motion::pick_bag(s.bag);
+    }
+    return motion::demo();
+  };
+  const motion::Generated g = generate(given.size());
   if (!g.ok()) {
+    // Which option is it? The one whose default makes the generator succeed; its constraint is
+    // the part of the message that names its field ("cycles in 1..100").
+    if (g.status == motion::GeneratorStatus::kInvalidParameters) {
+      for (std::size_t k = 0; k < given.size(); ++k) {
+        if (!generate(k).ok()) continue;
+        std::string field = given[k].option;
+        for (char& c : field) c = c == '-' ? '_' : c;
+        std::string constraint;
+        const std::string& m = g.message;
+        for (std::size_t b = m.find(": ") == std::string::npos ? 0 : m.find(": ") + 2; b < m.size();) {
+          const std::size_t e = std::min(m.find("; ", b), m.size());
+          const std::string part = m.substr(b, e - b);
+          if (constraint.empty() && part.find(field) != std::string::npos) constraint = part;
+          b = e + 2;
+        }
+        std::cerr << "arms_scenario: " << name << ": --" << given[k].option << " " << given[k].text
+                  << " is out of range" << (constraint.empty() ? "" : " (" + constraint + ")") << "\n";
+        return 1;
+      }
+    }
     std::cerr << "arms_scenario: " << name << ": " << motion::to_string(g.status) << ": " << g.message << "\n";
     return 1;
   }

@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: MIT
+# arms_modes's usage (examples/modes): -DREPLAY=<arms_modes> -DCASE=<case> -DWORK_DIR=<dir>.
+include(${CMAKE_CURRENT_LIST_DIR}/replay_common.cmake)
+
+if(CASE STREQUAL "help")
+  foreach(flag --help -h)
+    replay(ARGS ${flag})
+    if(NOT rc STREQUAL "0" OR NOT out MATCHES "^usage: arms_modes" OR NOT out MATCHES "modes_metrics.csv")
+      fail("${flag}: expected the usage on stdout, exit 0")
+    endif()
+    if(EXISTS ${WORK_DIR}/--help/modes_traces.csv)
+      fail("--help was taken for a directory")
+    endif()
+  endforeach()
+elseif(CASE STREQUAL "bad_argument")
+  replay(ARGS --output x)
+  expect_error("unexpected argument" "usage: arms_modes")
+elseif(CASE STREQUAL "unwritable")
+  replay(ARGS ${WORK_DIR}/absent/dir)
+  expect_error("cannot write into")
+else()
+  message(FATAL_ERROR "modes_test.cmake: unknown CASE ${CASE}")
+endif()
