@@ -8,6 +8,8 @@ include(CMakePackageConfigHelpers)
 option(ARMS_BUILD_TESTS "Build the arms_control tests" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_BUILD_EXAMPLES "Build the arms_control examples and command-line tools" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_BUILD_BENCHMARKS "Build the arms_control benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(ARMS_INSTALL "Install the headers and the CMake package (off when arms_control is a subproject, so that a
+       consumer's own cmake --install does not install them)" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" ${PROJECT_IS_TOP_LEVEL})
 set(ARMS_SANITIZE "" CACHE STRING "Sanitizers for the project's own targets, e.g. address,undefined")
 
@@ -35,17 +37,19 @@ if(ARMS_SANITIZE)
   target_link_options(arms_project_options INTERFACE -fsanitize=${ARMS_SANITIZE})
 endif()
 
-# Install + export.
-install(TARGETS arms_control EXPORT arms_controlTargets)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(ARMS_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/arms_control)
-install(EXPORT arms_controlTargets NAMESPACE arms:: DESTINATION ${ARMS_CMAKE_DIR})
-configure_package_config_file(cmake/arms_controlConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/arms_controlConfig.cmake INSTALL_DESTINATION ${ARMS_CMAKE_DIR})
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/arms_controlConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
-install(FILES ${PROJECT_BINARY_DIR}/arms_controlConfig.cmake ${PROJECT_BINARY_DIR}/arms_controlConfigVersion.cmake
-  DESTINATION ${ARMS_CMAKE_DIR})
+# Install + export (ARMS_INSTALL: by default only when this is the top-level project).
+if(ARMS_INSTALL)
+  install(TARGETS arms_control EXPORT arms_controlTargets)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(ARMS_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/arms_control)
+  install(EXPORT arms_controlTargets NAMESPACE arms:: DESTINATION ${ARMS_CMAKE_DIR})
+  configure_package_config_file(cmake/arms_controlConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/arms_controlConfig.cmake INSTALL_DESTINATION ${ARMS_CMAKE_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/arms_controlConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/arms_controlConfig.cmake ${PROJECT_BINARY_DIR}/arms_controlConfigVersion.cmake
+    DESTINATION ${ARMS_CMAKE_DIR})
+endif()
 
 if(ARMS_BUILD_TESTS)
   enable_testing()

@@ -18,7 +18,8 @@ target_compile_options(arms_headers_self_contained PRIVATE -fno-exceptions -fno-
 add_test(NAME package.headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target arms_headers_self_contained)
 
-# 2. Install into a temporary prefix and build a consumer with find_package(arms_control).
+# 2. Install into a temporary prefix and build a consumer with find_package(arms_control)
+#    (tests/package/consumer: the README's "cmake --install" way).
 set(ARMS_INSTALL_PREFIX ${CMAKE_CURRENT_BINARY_DIR}/install-prefix)
 set(ARMS_CONSUMER_BUILD ${CMAKE_CURRENT_BINARY_DIR}/consumer-build)
 add_test(NAME package.install
@@ -35,3 +36,20 @@ set_tests_properties(package.consumer_build PROPERTIES FIXTURES_REQUIRED arms_co
                      FIXTURES_SETUP arms_consumer_built)
 set_tests_properties(package.consumer_run PROPERTIES FIXTURES_REQUIRED arms_consumer_built
                      PASS_REGULAR_EXPRESSION "theta_ref ok")
+
+# 3. The same consumer with arms_control from source: add_subdirectory() and FetchContent
+#    (offline: SOURCE_DIR is this tree). Each configures, builds and runs the consumer, then
+#    runs the consumer's own install: no arms_control file in it (ARMS_INSTALL defaults to
+#    top level only), unless the consumer asks for them with -DARMS_INSTALL=ON.
+foreach(kind subdirectory fetchcontent)
+  add_test(NAME package.consumer_${kind}
+           COMMAND ${CMAKE_COMMAND} -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${kind}
+                   -DARMS_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${kind}
+                   -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+endforeach()
+add_test(NAME package.consumer_subdirectory_install_on
+         COMMAND ${CMAKE_COMMAND} -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subdirectory
+                 -DARMS_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory_install_on
+                 -DCXX=${CMAKE_CXX_COMPILER} -DARMS_INSTALL=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(package.consumer_subdirectory package.consumer_fetchcontent
+                     package.consumer_subdirectory_install_on PROPERTIES TIMEOUT 300)

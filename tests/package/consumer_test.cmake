@@ -1,0 +1,51 @@
+# SPDX-License-Identifier: MIT
+# One consumer project from source (add_subdirectory or FetchContent): configure, build, run,
+# then the consumer's own `cmake --install`, which must install its program and, unless
+# -DARMS_INSTALL=ON is passed to it, none of arms_control's files.
+#
+#   cmake -DPROJECT_DIR=<consumer dir> -DARMS_SOURCE_DIR=<tree> -DWORK_DIR=<dir> -DCXX=<compiler>
+#         [-DARMS_INSTALL=ON] -P consumer_test.cmake
+cmake_minimum_required(VERSION 3.21)
+foreach(var PROJECT_DIR ARMS_SOURCE_DIR WORK_DIR CXX)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "consumer_test.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${WORK_DIR})
+set(build ${WORK_DIR}/build)
+set(prefix ${WORK_DIR}/prefix)
+
+function(step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+endfunction()
+
+set(options -DARMS_SOURCE_DIR=${ARMS_SOURCE_DIR} -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release)
+if(DEFINED ARMS_INSTALL)
+  list(APPEND options -DARMS_INSTALL=${ARMS_INSTALL})
+endif()
+step("configure" ${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${build} ${options})
+step("build" ${CMAKE_COMMAND} --build ${build})
+step("run" ${build}/arms_consumer)
+if(NOT out MATCHES "theta_ref ok")
+  message(FATAL_ERROR "the consumer printed: ${out}")
+endif()
+step("install" ${CMAKE_COMMAND} --install ${build} --prefix ${prefix})
+if(NOT EXISTS ${prefix}/bin/arms_consumer)
+  message(FATAL_ERROR "the consumer's install has no bin/arms_consumer")
+endif()
+file(GLOB_RECURSE headers RELATIVE ${prefix} ${prefix}/include/*)
+file(GLOB_RECURSE packages RELATIVE ${prefix} ${prefix}/*arms_control*)
+if(ARMS_INSTALL)
+  if(NOT "include/arms/arms.hpp" IN_LIST headers OR NOT packages)
+    message(FATAL_ERROR "-DARMS_INSTALL=ON: arms_control's headers and package were not installed")
+  endif()
+else()
+  if(headers OR packages)
+    message(FATAL_ERROR "the consumer's install holds arms_control's files: ${headers} ${packages}")
+  endif()
+endif()
+message(STATUS "${out}")
