@@ -1,5 +1,0 @@
-add_executable(quickstart quickstart.cpp)
-target_link_libraries(quickstart PRIVATE arms::control arms_project_options)
-if(ARMS_BUILD_TESTS)
-  add_test(NAME examples.quickstart COMMAND quickstart)
-endif()
