@@ -13,7 +13,7 @@ foreach(source IN LISTS ARMS_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(dir ${source} DIRECTORY)
   get_filename_component(area ${dir} NAME)
-  if(area STREQUAL "package" OR area STREQUAL "cli" OR area STREQUAL "support")
+  if(area STREQUAL "package" OR area STREQUAL "cli" OR area STREQUAL "support" OR area STREQUAL "readme")
     continue()
   endif()
   set(target ${area}_${name})
@@ -47,4 +47,9 @@ endif()
 add_subdirectory(package)
 if(ARMS_BUILD_EXAMPLES)
   add_subdirectory(cli)
+  # Every shell command of README.md, as written (tests/readme/readme_commands.sh).
+  add_test(NAME readme.commands
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_commands.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/readme)
+  set_tests_properties(readme.commands PROPERTIES TIMEOUT 600)
 endif()

@@ -13,7 +13,7 @@
 //! figures exp1_joint_control.png and exp1_pid_comparison.png; prints the
 //! numbers a reader checks (docs/exp1.md). Three experiments in one program:
 //!
-//!  1. The scenario (control-spec.md "Paper experiment 1"), with PSMC:
+//!  1. The scenario (the paper's Exp. 1), with PSMC:
 //!     0-1 s rest; 1-5.2 s a non-smooth command that exceeds the angle,
 //!     velocity and acceleration limits (steps, a 30 rad/s and a 20 rad/s
 //!     ramp, -2.2 and -2.0 rad below the -1.75 rad limit), then a smooth
@@ -163,7 +163,7 @@ class PsmcJoint {
 enum class AntiWindup { kNone, kConditional, kBackCalculation };
 
 //! A textbook discrete PID with the same law as PSMC when unsaturated
-//! (control-spec.md: PSMC == this PID with p = r), at Tc, backward differences:
+//! (PSMC is this PID while unsaturated, with p = r; docs/design.md), at Tc, backward differences:
 //!   e = r - theta,   tau* = M r'' + B e' + K e + I,   I = L Tc sum(e),   tau = sat_F(tau*).
 //! Anti-windup variants (Astrom & Hagglund, "Advanced PID control", 3.5):
 //!  * kNone: I integrates always (the PID winds up while the joint is blocked);

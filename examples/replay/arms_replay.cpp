@@ -626,7 +626,7 @@ class Summary {
     cmd1_ = cmd;
     ref_velocity_ = std::max(ref_velocity_, std::abs(s.velocity));
     ref_acceleration_ = std::max(ref_acceleration_, std::abs(s.acceleration));
-    // (I1)-(I3) of control-spec.md, to rounding: 16 ulp of the angle scale,
+    // (I1)-(I3) (docs/design.md), to rounding: 16 ulp of the angle scale,
     // divided by T for a velocity and by T^2 for an acceleration.
     const double tolerance = 16 * DBL_EPSILON * std::max(1.0, std::abs(s.theta_ref));
     const double t = period_;
