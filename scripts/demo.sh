@@ -7,13 +7,29 @@
 #  3. the whole robot: arms_rt_runner, the two real-time threads on the mock
 #     board, 10 s of the bundled demo scenario (stand up, stand down, walk,
 #     drive), with the latency statistics; log in build-demo/rt_runner_log.csv.
-# Usage: scripts/demo.sh
+# Usage: scripts/demo.sh [--no-plot]
+#   --no-plot: no figure, so Debian's matplotlib (a few dozen packages) is not installed either.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh python3-matplotlib
+plot=yes
+case ${1:-} in
+  "") ;;
+  --no-plot) plot=no ;;
+  --help|-h) sed -n '2,/^set /p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
+  *) echo "demo.sh: unknown argument '$1' (--no-plot, --help)" >&2; exit 2 ;;
+esac
+if [[ $plot == yes ]]; then
+  echo "demo: the build's packages, and python3-matplotlib for the Exp. 1 figure (skip it: --no-plot)"
+  scripts/install-deps.sh python3-matplotlib
+else
+  scripts/install-deps.sh
+fi
+echo "demo: building exp1_joint_control, arms_replay and arms_rt_runner into build-demo/ ..."
 cmake -S . -B build-demo -DCMAKE_BUILD_TYPE=Release -DARMS_BUILD_TESTS=OFF -DARMS_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-demo -j "$(nproc)" --target exp1_joint_control arms_replay arms_rt_runner
-build-demo/examples/exp1_joint_control/exp1_joint_control --output-dir build-demo/exp1
+cmake --build build-demo -j "$(nproc)" --target exp1_joint_control arms_replay arms_rt_runner >/dev/null
+exp1_options=(--output-dir build-demo/exp1)
+[[ $plot == no ]] && exp1_options+=(--no-plot)
+build-demo/examples/exp1_joint_control/exp1_joint_control "${exp1_options[@]}"
 echo
 build-demo/examples/replay/arms_replay --joint theta32 --input examples/data/nonsmooth.csv \
   --output build-demo/nonsmooth_replayed.csv --summary

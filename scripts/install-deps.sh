@@ -1,18 +1,40 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the build needs, only those that are missing.
+# Installs the Debian packages the build needs, only those that are missing, and says which
+# and why before it starts.
 # Usage: scripts/install-deps.sh [extra-package ...]
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev "$@")
+# What each package is for (printed for the missing ones).
+why() {
+  case $1 in
+    cmake|make|g++) echo "the build" ;;
+    libeigen3-dev) echo "the library's only dependency (Eigen 3.4, header-only)" ;;
+    libgtest-dev|libgmock-dev) echo "the tests" ;;
+    libbenchmark-dev) echo "the benchmarks" ;;
+    liborocos-kdl-dev) echo "tests only: an independent kinematics cross-check (KDL)" ;;
+    python3-matplotlib) echo "the figures (Debian's matplotlib brings a few dozen packages with it)" ;;
+    libmujoco-dev|libqhull-dev|libosmesa6-dev) echo "the physics simulation (MuJoCo)" ;;
+    clang) echo "the fuzz targets (libFuzzer)" ;;
+    *) echo "requested" ;;
+  esac
+}
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]} == 0)); then exit 0; fi
-echo "installing missing Debian packages: ${missing[*]}" >&2
+echo "installing missing Debian packages (apt-get, without recommended extras):" >&2
+for p in "${missing[@]}"; do printf '  %-20s %s\n' "$p" "$(why "$p")" >&2; done
 if [[ $(id -u) -ne 0 ]]; then
-  echo "error: not root; run: sudo apt-get install -y ${missing[*]}" >&2
+  echo "error: not root; run: sudo apt-get install -y --no-install-recommends ${missing[*]}" >&2
   exit 1
 fi
 export DEBIAN_FRONTEND=noninteractive
+echo "  apt-get update ..." >&2
 apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "  apt-get install ... (this can take a minute; the list of what it unpacks follows)" >&2
+apt-get install -y -qq --no-install-recommends "${missing[@]}" | grep -E '^(Unpacking|Setting up) ' | sed 's/^/    /' >&2 || true
+for p in "${missing[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || { echo "error: $p was not installed" >&2; exit 1; }
+done
+echo "  done" >&2
