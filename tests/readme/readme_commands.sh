@@ -26,7 +26,7 @@ awk -v dir="$work_dir" '
   !in_block && NF > 0 { skip = 0; next }
   in_block && /^ *``` *$/ {
     in_block = 0
-    if (skipped) { printf "README.md:%d (%s):\n%s", start, reason, text >> (dir "/skipped.txt") }
+    if (skipped) { printf "README.md:%d, %s:\n%s", start, reason, text >> (dir "/skipped.txt") }
     else { printf "# README.md:%d\n%s", start, text > (dir "/block_" sprintf("%03d", n) ".sh") }
     next
   }
