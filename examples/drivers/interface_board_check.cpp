@@ -5,15 +5,21 @@
 // Turn each joint by hand and check the sign and scale before running a controller.
 //   arms_interface_board_check [SECONDS]
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <time.h>
 
 #include "drivers/interface_board.hpp"
+#include "replay/csv.hpp"
 
 int main(int argc, char** argv) {
   using namespace arms::drivers;
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 10.0;
+  double seconds = 10.0;
+  // The tools' one number parser (replay/csv.hpp): the whole text, decimal, finite.
+  if (argc > 2 || (argc == 2 && (csv::parse_number(argv[1], seconds) != csv::NumberError::kNone ||
+                                 !(seconds > 0.0 && seconds <= 86400.0)))) {
+    std::fprintf(stderr, "usage: arms_interface_board_check [SECONDS]   (0 < SECONDS <= 86400, default 10)\n");
+    return 2;
+  }
   InterfaceBoard<> board(arms_default_channels(), InterfaceConfig{});
   const BoardStatus s = board.open();
   if (s != BoardStatus::kOk) {
