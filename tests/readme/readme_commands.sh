@@ -5,7 +5,11 @@
 # build tree: `build/examples/...` in the README is what this build made, whatever its
 # directory is called. A block right after a line
 #   <!-- readme-test: skip REASON -->
-# is not run (the quick start itself, long runs, hardware); the README says so beside it.
+# is not run (the quick start itself, long runs, hardware); the README says so beside it. A block
+# right after
+#   <!-- readme-test: needs COMMAND -->
+# runs only where COMMAND succeeds (e.g. matplotlib, which scripts/demo.sh installs and
+# scripts/test.sh does not); otherwise it is listed as not run.
 #
 #   tests/readme/readme_commands.sh SOURCE_DIR BINARY_DIR WORK_DIR
 set -euo pipefail
@@ -22,12 +26,17 @@ ln -s "$binary_dir" "$work_dir/tree/build"
 awk -v dir="$work_dir" '
   function flush_marker() { skip = 0 }
   !in_block && /^<!-- readme-test: skip .* -->/ { skip = 1; reason = $0; sub(/^<!-- readme-test: skip /, "", reason); sub(/ -->.*/, "", reason); next }
-  !in_block && /^ *```sh *$/ { in_block = 1; n++; start = NR; skipped = skip; skip = 0; text = ""; next }
-  !in_block && NF > 0 { skip = 0; next }
+  !in_block && /^<!-- readme-test: needs .* -->/ { need = $0; sub(/^<!-- readme-test: needs /, "", need); sub(/ -->.*/, "", need); next }
+  !in_block && /^ *```sh *$/ { in_block = 1; n++; start = NR; skipped = skip; skip = 0; needs = need; need = ""; text = ""; next }
+  !in_block && NF > 0 { skip = 0; need = ""; next }
   in_block && /^ *``` *$/ {
     in_block = 0
     if (skipped) { printf "README.md:%d, %s:\n%s", start, reason, text >> (dir "/skipped.txt") }
-    else { printf "# README.md:%d\n%s", start, text > (dir "/block_" sprintf("%03d", n) ".sh") }
+    else {
+      file = dir "/block_" sprintf("%03d", n) ".sh"
+      printf "# README.md:%d\n%s", start, text > file
+      if (needs != "") { print needs > (file ".needs") }
+    }
     next
   }
   in_block { line = $0; sub(/^  /, "", line); text = text line "\n" }
@@ -38,6 +47,11 @@ run=0
 for block in "$work_dir"/block_*.sh; do
   [[ -e $block ]] || break
   where=$(head -1 "$block" | sed 's/^# //')
+  if [[ -e $block.needs ]] && ! (cd "$work_dir/tree" && bash -c "$(cat "$block.needs")") >/dev/null 2>&1; then
+    { echo "$where, needs $(cat "$block.needs") (not here):"; tail -n +2 "$block"; } >>"$work_dir/skipped.txt"
+    echo "$where: not run (needs $(cat "$block.needs"))"
+    continue
+  fi
   if ! (cd "$work_dir/tree" && bash -euo pipefail "$block") >"$block.out" 2>&1; then
     echo "$where: the block failed:"; cat "$block"; echo "--- output:"; tail -40 "$block.out"
     exit 1
