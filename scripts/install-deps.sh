@@ -2,7 +2,8 @@
 # Installs the Debian packages the build needs, only those that are missing.
 # Usage: scripts/install-deps.sh [extra-package ...]
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev "$@")
+packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+          libmujoco-dev libqhull-dev libosmesa6-dev "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

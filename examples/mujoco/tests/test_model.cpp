@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+// The generated MuJoCo model against the library: MuJoCo's forward kinematics (its own body-tree
+// composition of the MJCF's positions, quaternions and joint axes) must equal the arms' closed-form
+// fk() for random in-limit joint angles, and MuJoCo's centre of mass the library's centre_of_mass().
+// The oracle is MuJoCo's, written independently of this library.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "arms/kinematics.hpp"
+#include "arms/robot.hpp"
+#include "arms/robot/mass_properties.hpp"
+#include "mujoco/arms_model.hpp"
+#include "mujoco/world.hpp"
+#include "support/test_config.hpp"
+
+namespace {
+
+using arms::kinematics::WholeBodyParameters;
+
+// A tilted, sign-flipped, offset geometry: the generator must follow every parameter.
+WholeBodyParameters<double> odd_geometry() {
+  WholeBodyParameters<double> b = arms::kinematics::arms_whole_body<double>();
+  b.arm1.mount_rotation = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                          Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  b.arm1.axis_sign = {-1.0, 1.0, -1.0};
+  b.arm1.zero_offset = {0.1, -0.2, 0.3};
+  b.arm1.lateral_offset = 0.02;
+  b.arm2.mount_rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  b.arm2.axis_sign = {1.0, -1.0, -1.0};
+  b.arm2.zero_offset = {-0.05, 0.15, 0.2};
+  b.arm3 = arms::kinematics::mirrored(b.arm2);
+  b.arm4.mount_rotation = Eigen::AngleAxisd(-0.25, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  b.arm4.axis_sign = {-1.0, -1.0};
+  b.arm4.zero_offset = {0.4, -0.3};
+  return b;
+}
+
+void check_geometry(const WholeBodyParameters<double>& body, std::uint64_t seed) {
+  const arms::robot::MassProperties masses = arms::robot::arms_mass_properties(body);
+  arms::mujoco::ModelOptions options;
+  arms::mujoco::World world;
+  std::string error;
+  ASSERT_TRUE(world.load(arms::mujoco::arms_mjcf(body, masses, options, 0.0), error)) << error;
+  const arms::kinematics::WheelArmd arm1(body.arm1);
+  const arms::kinematics::LegArmd arm2(body.arm2), arm3(body.arm3);
+  const arms::kinematics::PanTiltArmd arm4(body.arm4);
+  std::mt19937_64 rng(seed);
+  double worst = 0.0, worst_com = 0.0;
+  const long n = arms::test::scaled(2000);
+  for (long i = 0; i < n; ++i) {
+    Eigen::Matrix<double, 11, 1> q;
+    for (std::size_t j = 0; j < 11; ++j) {
+      const auto& l = arms::robot::kArmsJoints[j].limits;
+      q[static_cast<Eigen::Index>(j)] = std::uniform_real_distribution<double>(l.angle_min, l.angle_max)(rng);
+      world.set_motor_angle(j, q[static_cast<Eigen::Index>(j)]);
+    }
+    world.set_motor_angle(11, std::uniform_real_distribution<double>(-10.0, 10.0)(rng));
+    world.set_torso(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    mj_kinematics(world.model(), world.data());
+    mj_comPos(world.model(), world.data());
+    const Eigen::Vector3d expected[4] = {arm1.fk(q.segment<3>(0)).position, arm2.fk(q.segment<3>(3)),
+                                         arm3.fk(q.segment<3>(6)), arm4.fk(q.segment<2>(9))};
+    for (std::size_t s = 0; s < 4; ++s) {
+      const double e = (world.site(s) - expected[s]).norm();
+      worst = std::fmax(worst, e);
+      ASSERT_LT(e, 1e-9) << "site " << s << " sample " << i;
+    }
+    const arms::robot::CentreOfMass com = arms::robot::centre_of_mass(body, masses, q);
+    const double* sc = world.data()->subtree_com + 3 * mj_name2id(world.model(), mjOBJ_BODY, "torso");
+    const double e_com = (Eigen::Vector3d(sc[0], sc[1], sc[2]) - com.position).norm();
+    worst_com = std::fmax(worst_com, e_com);
+    ASSERT_LT(e_com, 1e-9) << "sample " << i;
+  }
+  EXPECT_NEAR(arms::robot::centre_of_mass(body, masses, Eigen::Matrix<double, 11, 1>::Zero()).mass,
+              masses.total(), 1e-12);
+  ::testing::Test::RecordProperty("worst_site_error_m", std::to_string(worst));
+  ::testing::Test::RecordProperty("worst_com_error_m", std::to_string(worst_com));
+  std::printf("worst site error %.3g m, centre of mass %.3g m\n", worst, worst_com);
+}
+
+TEST(MujocoModel, ForwardKinematicsEqualsLibraryFkArmsDefaults) { check_geometry(arms::kinematics::arms_whole_body<double>(), arms::test::kSeed + 401); }
+
+TEST(MujocoModel, ForwardKinematicsEqualsLibraryFkOddGeometry) { check_geometry(odd_geometry(), arms::test::kSeed + 402); }
+
+TEST(MujocoModel, TotalMassAndActuatorRanges) {
+  const auto body = arms::kinematics::arms_whole_body<double>();
+  const auto masses = arms::robot::arms_mass_properties(body);
+  arms::mujoco::World world;
+  std::string error;
+  arms::mujoco::ModelOptions options;
+  options.mass_scale = 1.2;
+  ASSERT_TRUE(world.load(arms::mujoco::arms_mjcf(body, masses, options), error)) << error;
+  double total = 0.0;
+  for (int b = 1; b < world.model()->nbody; ++b) total += world.model()->body_mass[b];
+  EXPECT_NEAR(total, 1.2 * masses.total(), 1e-9);
+  for (std::size_t j = 0; j < arms::robot::kJointCount; ++j) {
+    const int a = mj_name2id(world.model(), mjOBJ_ACTUATOR, arms::mujoco::kMotorJointNames[j]);
+    ASSERT_GE(a, 0);
+    EXPECT_EQ(world.model()->actuator_ctrllimited[a], 1);
+    EXPECT_DOUBLE_EQ(world.model()->actuator_ctrlrange[2 * a + 1], arms::robot::kArmsJoints[j].limits.torque_max);
+  }
+}
+
+}  // namespace
