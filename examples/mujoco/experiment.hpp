@@ -76,6 +76,13 @@ struct Experiment {
   //! The object's distance to the arms that hold it is within reach (m): the carried criterion.
   double reach_tolerance = 0.15;
   std::function<double(World&)> holder_distance;  ///< distance from the object to its holder(s), m
+  //! PSMC's feed-forward inertia M per motor, kg m^2 (0: the library default robot::kArmsJoints[j].inertia);
+  //! the gains are re-tuned with tune_psmc() at the default bandwidth, F unchanged (docs/simulation.md).
+  //! Default: Arm 1's theta11 and theta12 at 0.2 kg m^2 instead of the library's 0.05 (what the physics
+  //! showed: Arm 1 carries the front of the torso, the wheel's share of the weight, about 6 kg at a
+  //! 0.18 m lever = 0.2 kg m^2; with M = 0.05 the loop's damping is too low for that load and Arm 1
+  //! rings in a +-30 mrad, 3 Hz limit cycle while driving, theta11 up to 92 % of F).
+  std::array<double, robot::kJointCount> psmc_inertia{{0.2, 0.2}};
 };
 
 //! Everything summary.json reports (the keys of docs/simulation.md, in order).
@@ -95,6 +102,7 @@ struct Summary {
   double max_torque_fraction[robot::kJointCount] = {};
   bool torso_touched_ground = false;
   std::string why_failed;
+  std::vector<std::pair<double, std::size_t>> saturations;  ///< the first 64 (time, motor) at |tau| = F
 };
 
 //! The planned torso path of a scenario: the tricycle (robot/tricycle.hpp) integrated from the sampled
@@ -216,6 +224,11 @@ class Runner {
     drivers::JointReading<double> reading;
     (void)board.read(reading);
     robot::RobotParameters<double> p = robot::arms_robot<double>();
+    for (std::size_t j = 0; j < robot::kJointCount; ++j) {
+      if (e_.psmc_inertia[j] > 0.0) {
+        p.joints[j].gains = tune_psmc(e_.psmc_inertia[j], robot::kDefaultBandwidth, 0.0, p.joints[j].gains.F);
+      }
+    }
     if (o_.paper_mode) {
       for (auto& j : p.joints) j.trajectory.mode = TrajectoryMode::kPaper;
     }
@@ -296,7 +309,10 @@ class Runner {
           const double f = p.joints[j].gains.F;
           const double a = std::fabs(out.torque[j]);
           if (a > f * (1 + 1e-12)) tl = true;
-          if (a >= f * (1 - 1e-9)) ++sat;
+          if (a >= f * (1 - 1e-9)) {
+            ++sat;
+            if (s.saturations.size() < 64) s.saturations.push_back({t, j});
+          }
           ++sat_n;
           s.max_torque_fraction[j] = std::max(s.max_torque_fraction[j], a / robot::kArmsJoints[j].limits.torque_max);
           const double e = world_.motor_angle(j) - out.reference[j];
