@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+// Static stability (motion/stability.hpp): the support margin against a brute-force oracle, and every
+// generator's default scenario statically stable with the stated margin at every 0.5 ms sample.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "arms/motion.hpp"
+#include "arms/motion/stability.hpp"
+#include "arms/robot/mass_properties.hpp"
+#include "support/test_config.hpp"
+
+namespace {
+
+using arms::motion::check_stability;
+using arms::motion::kRequiredStabilityMargin;
+using arms::motion::support_margin;
+
+// Oracle: the hull's edges by brute force (a pair (i, j) is an edge when every other point is on its
+// left or on its line, strictly inside the segment's span for collinear ones), the margin = the smallest
+// signed distance to those edge lines when all are >= 0, else the distance to the nearest edge segment, negated.
+double oracle(const std::array<Eigen::Vector2d, 8>& p, std::size_t n, const Eigen::Vector2d& q) {
+  double inside = std::numeric_limits<double>::infinity(), nearest = std::numeric_limits<double>::infinity();
+  bool all_in = true;
+  int edges = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j || (p[i] - p[j]).norm() == 0.0) continue;
+      bool edge = true;
+      for (std::size_t k = 0; k < n && edge; ++k) {
+        const Eigen::Vector2d a = p[j] - p[i], b = p[k] - p[i];
+        const double c = a.x() * b.y() - a.y() * b.x();
+        if (c < -1e-12) edge = false;
+        if (std::fabs(c) <= 1e-12 && k != i && k != j) {
+          const double s = a.dot(b) / a.squaredNorm();
+          if (s < 0.0 || s > 1.0) edge = false;  // a collinear point beyond: (i, j) is not the whole edge
+        }
+      }
+      if (!edge) continue;
+      ++edges;
+      const Eigen::Vector2d a = p[j] - p[i], b = q - p[i];
+      const double d = (a.x() * b.y() - a.y() * b.x()) / a.norm();
+      inside = std::min(inside, d);
+      if (d < 0.0) all_in = false;
+      const double s = std::clamp(a.dot(b) / a.squaredNorm(), 0.0, 1.0);
+      nearest = std::min(nearest, (p[i] + s * a - q).norm());
+    }
+  }
+  if (edges < 3) return -std::numeric_limits<double>::infinity();
+  return all_in ? inside : -nearest;
+}
+
+TEST(Stability, SupportMarginMatchesBruteForceHull) {
+  std::mt19937_64 rng(arms::test::kSeed + 501);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::uniform_int_distribution<int> count(3, 8);
+  const long n = arms::test::scaled(20000);
+  for (long i = 0; i < n; ++i) {
+    std::array<Eigen::Vector2d, 8> p;
+    const auto m = static_cast<std::size_t>(count(rng));
+    for (std::size_t k = 0; k < m; ++k) p[k] = Eigen::Vector2d(u(rng), u(rng));
+    const Eigen::Vector2d q(u(rng), u(rng));
+    const double got = support_margin(p, m, q), want = oracle(p, m, q);
+    if (want >= 0.0) {
+      ASSERT_NEAR(got, want, 1e-12) << "sample " << i;
+    } else {
+      // Outside: the sign is exact; the magnitude is a lower bound of the distance (the header).
+      ASSERT_LT(got, 0.0) << "sample " << i;
+      ASSERT_LE(-got, -want + 1e-12) << "sample " << i;
+    }
+  }
+  std::array<Eigen::Vector2d, 8> line;
+  for (std::size_t k = 0; k < 3; ++k) line[k] = Eigen::Vector2d(0.1 * static_cast<double>(k), 0.0);
+  EXPECT_EQ(support_margin(line, 3, Eigen::Vector2d(0.1, 0.0)), -std::numeric_limits<double>::infinity());
+}
+
+void expect_stable(const char* name, const arms::motion::Generated& g, const arms::motion::StabilityOptions& o = {}) {
+  ASSERT_TRUE(g.ok()) << name << ": " << g.message;
+  const arms::motion::RobotModel model;
+  const auto masses = arms::robot::arms_mass_properties(model.body);
+  const auto r = check_stability(g.scenario, model, masses, o);
+  std::printf("%-28s worst margin %.4f m at t = %.3f s (%ld samples), com (%.3f, %.3f, %.3f)\n", name, r.worst_margin,
+              r.worst_time, r.samples, r.worst_com.x(), r.worst_com.y(), r.worst_com.z());
+  EXPECT_TRUE(r.ok()) << name << ": margin " << r.worst_margin << " m at t = " << r.worst_time << " s";
+  // Every link mass scaled by 1.2 (--mass-scale): without a carried object the centre of mass does not move.
+  if (o.carried_mass == 0.0) {
+    EXPECT_NEAR(check_stability(g.scenario, model, masses.scaled(1.2), o).worst_margin, r.worst_margin, 1e-12);
+  }
+}
+
+TEST(Stability, EveryGeneratorsDefaultScenarioIsStaticallyStable) {
+  using namespace arms::motion;
+  expect_stable("stand_up", stand_up());
+  expect_stable("stand_down", stand_down());
+  expect_stable("walk", walk());
+  WalkParameters turn;
+  turn.omega = -0.25;
+  expect_stable("walk turning right", walk(turn));
+  expect_stable("drive", drive());
+  expect_stable("drive_grasp", drive_grasp());
+  StabilityOptions bag;
+  bag.carried_mass = 1.5;  // the 0.5 kg bag plus a 1 kg payload, from the grasp on
+  bag.carried_from = 0.0;
+  expect_stable("pick_bag (1.5 kg carried)", pick_bag(), bag);
+  expect_stable("demo", demo());
+}
+
+TEST(Stability, DetectsACentreOfMassBehindTheFeet) {
+  using namespace arms::motion;
+  StandParameters p;
+  p.stance.foot_x = 0.20;  // feet ahead of the centre of mass (x_B about 0.13 m): it is behind them
+  p.raised_height = 0.27;
+  const Generated g = stand_up(p);
+  ASSERT_TRUE(g.ok()) << g.message;
+  const RobotModel model;
+  const auto r = check_stability(g.scenario, model, arms::robot::arms_mass_properties(model.body));
+  EXPECT_LT(r.worst_margin, 0.0);
+  EXPECT_FALSE(r.ok());
+}
+
+}  // namespace
