@@ -223,6 +223,7 @@ int main(int argc, char** argv) {
       pos = end + 1;
     }
   }
+  if (const char* a = std::getenv("ARMS_SIM_OPTION")) e.model.option_attributes = a;  // development
   arms::mujoco::Runner runner(o, e);
   const std::string xml_path = o.output_dir + "/arms.xml";
   if (std::FILE* f = std::fopen(xml_path.c_str(), "w")) {

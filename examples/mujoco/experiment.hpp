@@ -69,7 +69,8 @@ struct Experiment {
   ModelOptions model{};              ///< objects, gripper, ...
   std::vector<PlannedPose> planned;  ///< the planned torso path (filled by plan_path() when empty)
   bool has_object = false;
-  double pickup_time = 0.0;          ///< s: from here on the object must be carried
+  double pickup_time = 0.0;          ///< s (run time, lead-in included): from here on the object must be carried
+  double release_time = 1e9;         ///< s (run time): the scenario puts the object down here (not judged after)
   std::string object_body;           ///< the object's body name
   //! Called every trajectory period before the update (t in s): e.g. a weld switched on.
   std::function<void(World&, double)> hook;
@@ -333,9 +334,8 @@ class Runner {
       s.max_tilt_deg = std::max(s.max_tilt_deg, tilt);
       s.min_torso_height_m = std::min(s.min_torso_height_m, pos.z());
       if (world_.torso_on_ground()) s.torso_touched_ground = true;
-      if (e_.has_object && t >= e_.pickup_time) {
-        const int b = mj_name2id(world_.model(), mjOBJ_BODY, e_.object_body.c_str());
-        const double z = world_.data()->xpos[3 * b + 2];
+      if (e_.has_object && t >= e_.pickup_time && t <= e_.release_time) {
+        const double z = world_.body_position(e_.object_body.c_str()).z();
         object_min = std::min(object_min, z);
         if (z < 0.02) carried = false;
         if (e_.holder_distance && e_.holder_distance(world_) > e_.reach_tolerance) carried = false;
@@ -388,7 +388,7 @@ class Runner {
 
  private:
   static void write_header(std::FILE* f) {
-    std::fprintf(f, "t,x,y,z,roll,pitch,yaw,planned_x,planned_y");
+    std::fprintf(f, "t,x,y,z,roll,pitch,yaw,planned_x,planned_y,object_x,object_y,object_z");
     for (const char* n : kMotorJointNames) std::fprintf(f, ",ref_%s,angle_%s,tau_%s", n, n, n);
     std::fprintf(f, "\n");
   }
@@ -398,8 +398,9 @@ class Runner {
     const double roll = std::atan2(r(2, 1), r(2, 2)), pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
     const double yaw = std::atan2(r(1, 0), r(0, 0));
     while (plan_i_ + 1 < e_.planned.size() && e_.planned[plan_i_ + 1].t <= t) ++plan_i_;
-    std::fprintf(f, "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", t, pos.x(), pos.y(), pos.z(), roll, pitch, yaw,
-                 e_.planned[plan_i_].x, e_.planned[plan_i_].y);
+    const Eigen::Vector3d obj = e_.has_object ? world_.body_position(e_.object_body.c_str()) : Eigen::Vector3d::Zero();
+    std::fprintf(f, "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", t, pos.x(), pos.y(), pos.z(), roll,
+                 pitch, yaw, e_.planned[plan_i_].x, e_.planned[plan_i_].y, obj.x(), obj.y(), obj.z());
     for (std::size_t j = 0; j < robot::kJointCount; ++j) {
       std::fprintf(f, ",%.6f,%.6f,%.4f", ref.current[j], world_.motor_angle(j), out.torque[j]);
     }

@@ -141,6 +141,14 @@ class World {
     const double* p = data_->site_xpos + 3 * site_[s];
     return {p[0], p[1], p[2]};
   }
+  //! A body's position by name (ground frame, m); zero when there is no such body. Not for the loop's hot path
+  //! (a name lookup).
+  [[nodiscard]] Eigen::Vector3d body_position(const char* name) const noexcept {
+    const int b = mj_name2id(model_, mjOBJ_BODY, name);
+    if (b < 0) return Eigen::Vector3d::Zero();
+    const double* p = data_->xpos + 3 * b;
+    return {p[0], p[1], p[2]};
+  }
   //! Does the torso box touch the floor (a fall)?
   [[nodiscard]] bool torso_on_ground() const noexcept {
     for (int i = 0; i < data_->ncon; ++i) {
