@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -17,7 +18,7 @@
 
 namespace arms::mujoco {
 
-inline constexpr std::array<std::string_view, 3> kExperimentNames = {{"stand", "exp2", "exp3"}};
+inline constexpr std::array<std::string_view, 4> kExperimentNames = {{"stand", "exp2", "exp3", "exp6"}};
 
 //! stand: stand up on Arms 1-3 from the resting pose, hold 2 s, stand down.
 inline bool build_stand(const RunOptions&, Experiment& e, std::string& error) {
@@ -101,11 +102,73 @@ inline bool build_exp3(const RunOptions& o, Experiment& e, std::string& error) {
   return true;
 }
 
+//! exp6 (the paper's Exp. 6): raise the torso with Arms 1-3, pick a bag (0.5 kg + --payload-kg, a
+//! 0.10 x 0.05 x 0.16 m box with a handle, free body) from a 12 cm high stand beside the robot with Arm 4,
+//! lower the torso holding it, then walk 3 cycles carrying it. The gripper is a weld constraint between
+//! Arm 4's link and the bag, switched on at the grasp instant (half-way through the hold at the handle)
+//! at the relative pose the two have then: no jump. Arm 4 reaches the handle sideways (theta41 = 90 deg:
+//! its 0.25 m link cannot reach past the torso's front), then swings the bag up and forwards
+//! (theta41 = 56 deg) so that it clears the stand when the torso is lowered.
+inline bool build_exp6(const RunOptions& o, Experiment& e, std::string& error) {
+  e.name = "exp6";
+  constexpr double kHalfPi = 1.5707963267948966;
+  motion::PickBagParameters p;
+  p.approach = Eigen::Vector2d(kHalfPi, 0.2);
+  p.grasp = Eigen::Vector2d(kHalfPi, 0.4);
+  p.lifted = Eigen::Vector2d(kHalfPi - 0.6, 0.15);
+  motion::WalkParameters w;
+  w.stance.arm4_yaw = p.lifted[0];
+  w.stance.arm4_pitch = p.lifted[1];
+  const motion::Generated g = motion::sequence({motion::pick_bag(p), motion::walk(w)}, 0.0);
+  if (!g.ok()) {
+    error = "exp6 scenario: " + g.message;
+    return false;
+  }
+  e.scenario = g.scenario;
+  e.stance = p.stance;
+  e.planned_min_height = p.stance.height;
+  // The handle at Arm 4's end effector in the grasp pose, the torso raised (ground frame at the start).
+  const kinematics::PanTiltArmd arm4(kinematics::arms_arm4<double>());
+  const Eigen::Vector3d handle = arm4.fk(p.grasp) + Eigen::Vector3d(0.0, 0.0, p.raised_height);
+  const double hx = 0.05, hy = 0.025, hz = 0.08, drop = 0.05;  // bag half sizes; handle above the bag's top
+  const double bag_z = handle.z() - drop - hz;
+  const double stand = bag_z - hz;  // the stand's top
+  const double mass = 0.5 + o.payload_kg;
+  char xml[2000];
+  std::snprintf(xml, sizeof(xml),
+                "<geom name=\"stand\" type=\"box\" pos=\"%.6f %.6f %.6f\" size=\"0.05 0.02 %.6f\" rgba=\"0.5 0.5 0.5 1\" "
+                "contype=\"1\" conaffinity=\"3\"/>\n"
+                "<body name=\"bag\" pos=\"%.6f %.6f %.6f\">\n<freejoint name=\"bag\"/>\n"
+                "<inertial pos=\"0 0 0\" mass=\"%.6f\" diaginertia=\"%.6g %.6g %.6g\"/>\n"
+                "<geom name=\"bag\" type=\"box\" size=\"%.6f %.6f %.6f\" rgba=\"0.6 0.2 0.2 1\" contype=\"1\" conaffinity=\"3\"/>\n"
+                "<geom type=\"capsule\" fromto=\"%.6f 0 %.6f %.6f 0 %.6f\" size=\"0.008\" rgba=\"0.3 0.1 0.1 1\" "
+                "contype=\"0\" conaffinity=\"0\"/>\n</body>\n",
+                handle.x(), handle.y(), 0.5 * stand, 0.5 * stand, handle.x(), handle.y(), bag_z, mass,
+                mass * (4 * hy * hy + 4 * hz * hz) / 12.0, mass * (4 * hx * hx + 4 * hz * hz) / 12.0,
+                mass * (4 * hx * hx + 4 * hy * hy) / 12.0, hx, hy, hz, -0.04, hz + drop, 0.04, hz + drop);
+  e.model.extra_worldbody = xml;
+  e.model.extra_equality = "<weld name=\"gripper\" body1=\"arm4_link\" body2=\"bag\" active=\"false\"/>\n";
+  e.has_object = true;
+  e.object_body = "bag";
+  const double grasp_instant = e.lead_in + p.stand_time + p.reach_time + p.grasp_time + 0.5 * p.hold_time;
+  e.pickup_time = grasp_instant + 0.5 * p.hold_time + p.grasp_time;  // lifted off the stand
+  e.reach_tolerance = 0.2;
+  e.holder_distance = [](World& wd) { return (wd.body_position("bag") - wd.site(3)).norm(); };
+  auto done = std::make_shared<bool>(false);
+  e.hook = [grasp_instant, done](World& wd, double t) {
+    if (!*done && t >= grasp_instant) {
+      *done = wd.activate_weld("gripper", "arm4_link", "bag");
+    }
+  };
+  return true;
+}
+
 //! Builds experiment `o.experiment`; false and `error` when unknown or its scenario fails.
 inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& error) {
   if (o.experiment == "stand") return build_stand(o, e, error);
   if (o.experiment == "exp2") return build_exp2(o, e, error);
   if (o.experiment == "exp3") return build_exp3(o, e, error);
+  if (o.experiment == "exp6") return build_exp6(o, e, error);
   error = "unknown experiment '" + o.experiment + "'";
   return false;
 }

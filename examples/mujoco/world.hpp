@@ -149,6 +149,38 @@ class World {
     const double* p = data_->xpos + 3 * b;
     return {p[0], p[1], p[2]};
   }
+  //! Switches the weld `name` (body1 = b1, body2 = b2, anchor 0) on at the bodies' present relative pose:
+  //! eq_data = (anchor 0, relpose = b2's pose in b1's frame, torquescale), so that nothing jumps. false if
+  //! there is no such weld or body. (MuJoCo 2.x keeps eq_active in the model, 3.x in the data.)
+  bool activate_weld(const char* name, const char* b1, const char* b2) noexcept {
+    const int eq = mj_name2id(model_, mjOBJ_EQUALITY, name);
+    const int i1 = mj_name2id(model_, mjOBJ_BODY, b1), i2 = mj_name2id(model_, mjOBJ_BODY, b2);
+    if (eq < 0 || i1 < 0 || i2 < 0) return false;
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r1(data_->xmat + 9 * i1);
+    const Eigen::Map<const Eigen::Vector3d> x1(data_->xpos + 3 * i1), x2(data_->xpos + 3 * i2);
+    const Eigen::Quaterniond q1(data_->xquat[4 * i1], data_->xquat[4 * i1 + 1], data_->xquat[4 * i1 + 2],
+                                data_->xquat[4 * i1 + 3]);
+    const Eigen::Quaterniond q2(data_->xquat[4 * i2], data_->xquat[4 * i2 + 1], data_->xquat[4 * i2 + 2],
+                                data_->xquat[4 * i2 + 3]);
+    const Eigen::Vector3d rel = r1.transpose() * (x2 - x1);
+    const Eigen::Quaterniond rq = q1.conjugate() * q2;
+    double* d = model_->eq_data + mjNEQDATA * eq;
+    d[0] = d[1] = d[2] = 0.0;
+    d[3] = rel.x();
+    d[4] = rel.y();
+    d[5] = rel.z();
+    d[6] = rq.w();
+    d[7] = rq.x();
+    d[8] = rq.y();
+    d[9] = rq.z();
+    d[10] = 1.0;
+#if mjVERSION_HEADER >= 300
+    data_->eq_active[eq] = 1;
+#else
+    model_->eq_active[eq] = 1;
+#endif
+    return true;
+  }
   //! Does the torso box touch the floor (a fall)?
   [[nodiscard]] bool torso_on_ground() const noexcept {
     for (int i = 0; i < data_->ncon; ++i) {
