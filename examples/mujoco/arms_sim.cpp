@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
   arms::mujoco::Filmstrip film;
   const double planned = e.scenario.duration() + e.lead_in;
   const double length = o.duration >= 0.0 ? std::min(o.duration, planned) : planned;
-  const bool render = o.render && film.init(runner.world(), error);
+  const bool render = o.render && film.init(runner.world(), error, e.camera_azimuth);
   if (o.render && !render) std::fprintf(stderr, "arms_sim: warning: no filmstrip (%s)\n", error.c_str());
   std::function<void(arms::mujoco::World&, double)> frame;
   if (render) frame = [&film](arms::mujoco::World& w, double t) { film.capture(w, t); };

@@ -65,6 +65,7 @@ struct Experiment {
   motion::Stance stance{};          ///< the home posture the scenario starts from
   double planned_min_height = 0.25;  ///< the lowest planned torso height, m (a fall: below half of it)
   Eigen::Vector3d start_offset = Eigen::Vector3d::Zero();  ///< the torso's start position off the plan, m (--seed)
+  double camera_azimuth = 135.0;     ///< deg, the filmstrip's view (135: from the front right)
   double lead_in = 1.0;              ///< s at rest in the first keyframe before the scenario (settling on the contacts)
   ModelOptions model{};              ///< objects, gripper, ...
   std::vector<PlannedPose> planned;  ///< the planned torso path (filled by plan_path() when empty)

@@ -153,6 +153,7 @@ inline bool build_exp6(const RunOptions& o, Experiment& e, std::string& error) {
   const double grasp_instant = e.lead_in + p.stand_time + p.reach_time + p.grasp_time + 0.5 * p.hold_time;
   e.pickup_time = grasp_instant + 0.5 * p.hold_time + p.grasp_time;  // lifted off the stand
   e.reach_tolerance = 0.2;
+  e.camera_azimuth = 225.0;  // from the front left: the bag's side
   e.holder_distance = [](World& wd) { return (wd.body_position("bag") - wd.site(3)).norm(); };
   auto done = std::make_shared<bool>(false);
   e.hook = [grasp_instant, done](World& wd, double t) {

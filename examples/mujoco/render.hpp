@@ -103,7 +103,7 @@ class Filmstrip {
 #endif
   }
 
-  bool init(World& world, std::string& error) {
+  bool init(World& world, std::string& error, double azimuth_deg = 135.0) {
 #ifdef ARMS_SIM_OSMESA
     ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
     if (ctx_ == nullptr) {
@@ -130,12 +130,13 @@ class Filmstrip {
     cam_.type = mjCAMERA_TRACKING;
     cam_.trackbodyid = mj_name2id(world.model(), mjOBJ_BODY, "torso");
     cam_.distance = 1.4;
-    cam_.azimuth = 135.0;
+    cam_.azimuth = azimuth_deg;
     cam_.elevation = -20.0;
     ready_ = true;
     return true;
 #else
     (void)world;
+    (void)azimuth_deg;
     error = "built without OSMesa (Debian libosmesa6-dev)";
     return false;
 #endif

@@ -108,6 +108,38 @@ TEST(Stability, EveryGeneratorsDefaultScenarioIsStaticallyStable) {
   expect_stable("demo", demo());
 }
 
+// The scenarios of arms_sim's experiments (examples/mujoco/experiments.hpp), with their objects at the
+// heaviest payload the simulation is run with (1 kg).
+TEST(Stability, TheSimulatedExperimentsAreStaticallyStable) {
+  using namespace arms::motion;
+  WalkParameters turn;
+  turn.omega = -0.25;
+  DriveParameters d;
+  d.cruise_time = 2.0;
+  expect_stable("exp2", sequence({walk(), walk(turn), drive(d)}, 0.0));
+  DriveGraspParameters g;
+  g.object = Eigen::Vector3d(0.20, 0.0, -0.14);
+  g.half_width = 0.10;
+  StabilityOptions box;
+  box.carried_mass = 1.3;  // 0.3 kg + 1 kg, between the feet from the start (conservative)
+  box.carried_from = 0.0;
+  box.carried_point = g.object;
+  expect_stable("exp3 (1.3 kg held)", drive_grasp(g), box);
+  constexpr double kHalfPi = 1.5707963267948966;
+  PickBagParameters p;
+  p.approach = Eigen::Vector2d(kHalfPi, 0.2);
+  p.grasp = Eigen::Vector2d(kHalfPi, 0.4);
+  p.lifted = Eigen::Vector2d(kHalfPi - 0.6, 0.15);
+  WalkParameters w;
+  w.stance.arm4_yaw = p.lifted[0];
+  w.stance.arm4_pitch = p.lifted[1];
+  StabilityOptions bag;
+  bag.carried_mass = 1.5;  // 0.5 kg + 1 kg hanging 0.13 m below the handle, from the start (conservative)
+  bag.carried_from = 0.0;
+  bag.carried_offset = Eigen::Vector3d(0.0, 0.0, -0.13);
+  expect_stable("exp6 (1.5 kg carried)", sequence({pick_bag(p), walk(w)}, 0.0), bag);
+}
+
 TEST(Stability, DetectsACentreOfMassBehindTheFeet) {
   using namespace arms::motion;
   StandParameters p;

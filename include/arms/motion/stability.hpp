@@ -92,6 +92,8 @@ struct StabilityOptions {
   double carried_mass = 0.0;         ///< kg, an object hanging from Arm 4's end effector (pick_bag)
   double carried_from = std::numeric_limits<double>::infinity();  ///< s: carried from this scenario time on
   Eigen::Vector3d carried_offset = Eigen::Vector3d(0.0, 0.0, -0.1);  ///< object's centre of mass from the end effector, torso frame, m
+  //! When set (finite): the object is held at this torso-frame point instead (e.g. between the feet), m.
+  Eigen::Vector3d carried_point = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 //! The stability of one sample.
@@ -126,7 +128,9 @@ class StabilityChecker {
       pts[n++] = Eigen::Vector2d(pw.axle_x, -pw.half_track);
     }
     const bool carried = options_.carried_mass > 0.0 && t >= options_.carried_from;
-    const Eigen::Vector3d object = arm4_.fk(q_.segment<2>(9)) + options_.carried_offset;
+    const Eigen::Vector3d object = options_.carried_point.allFinite()
+                                       ? options_.carried_point
+                                       : (arm4_.fk(q_.segment<2>(9)) + options_.carried_offset).eval();
     const robot::CentreOfMass com =
         robot::centre_of_mass(model_.body, masses_, q_, object, carried ? options_.carried_mass : 0.0);
     StabilitySample s;
