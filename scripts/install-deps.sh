@@ -3,7 +3,8 @@
 # and why before it starts.
 # Usage: scripts/install-deps.sh [extra-package ...]
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev "$@")
+packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+          libmujoco-dev libqhull-dev libosmesa6-dev "$@")
 # What each package is for (printed for the missing ones).
 why() {
   case $1 in
