@@ -9,7 +9,12 @@ option(ARMS_BUILD_TESTS "Build the arms_control tests" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_BUILD_EXAMPLES "Build the arms_control examples and command-line tools" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_BUILD_BENCHMARKS "Build the arms_control benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" ${PROJECT_IS_TOP_LEVEL})
+option(ARMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; needs ARMS_BUILD_TESTS)" OFF)
 set(ARMS_SANITIZE "" CACHE STRING "Sanitizers for the project's own targets, e.g. address,undefined")
+
+if(ARMS_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "ARMS_BUILD_FUZZERS needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 

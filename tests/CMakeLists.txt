@@ -44,6 +44,7 @@ if(TARGET kinematics_test_kdl_crosscheck)
   target_link_libraries(kinematics_test_kdl_crosscheck PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
 
+add_subdirectory(fuzz)
 add_subdirectory(package)
 if(ARMS_BUILD_EXAMPLES)
   add_subdirectory(cli)
