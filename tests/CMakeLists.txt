@@ -45,6 +45,7 @@ if(TARGET kinematics_test_kdl_crosscheck)
 endif()
 
 add_subdirectory(fuzz)
+add_subdirectory(property)
 add_subdirectory(package)
 if(ARMS_BUILD_EXAMPLES)
   add_subdirectory(cli)
