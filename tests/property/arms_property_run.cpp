@@ -8,8 +8,8 @@
 // walks, held and sample-rate commands of every magnitude up to the type's max, NaN/inf:
 // wild_stream), and prints the worst excess of each invariant in units of its tolerance,
 // 16 eps S_k with S_k = max(1, |finite limits|, |start|, |theta_ref[k..k-2]|, T max|v|,
-// T^2 max|a|) (joint_trajectory_modifier.hpp). A value <= 1 means the guarantee held; 0 means
-// no sample even reached its limit... to the tolerance's resolution.
+// T^2 max|a|) (joint_trajectory_modifier.hpp). A value <= 1 means the guarantee held (0: no
+// sample passed its limit at all).
 //
 // Usage: arms_property_run [--streams N (default 100000)] [--seed S] [--length L (default 400)]
 // Exit status: 0 when every invariant held (worst <= 1, every reference finite), 1 otherwise.
