@@ -53,7 +53,6 @@
 
 #include "arms/kinematics.hpp"
 #include "arms/robot.hpp"
-#include "arms/robot/mass_properties.hpp"
 
 namespace arms::mujoco {
 

@@ -212,18 +212,6 @@ int main(int argc, char** argv) {
     std::uniform_real_distribution<double> d(-0.002, 0.002);
     e.start_offset = Eigen::Vector3d(d(rng), d(rng), 0.0);
   }
-  if (const char* m = std::getenv("ARMS_SIM_M")) {  // development: "j:M,j:M"
-    std::string spec = m;
-    for (std::size_t pos = 0; pos < spec.size();) {
-      const std::size_t end = spec.find(',', pos);
-      const std::string item = spec.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-      const std::size_t colon = item.find(':');
-      e.psmc_inertia[static_cast<std::size_t>(std::stoi(item.substr(0, colon)))] = std::stod(item.substr(colon + 1));
-      if (end == std::string::npos) break;
-      pos = end + 1;
-    }
-  }
-  if (const char* a = std::getenv("ARMS_SIM_OPTION")) e.model.option_attributes = a;  // development
   arms::mujoco::Runner runner(o, e);
   const std::string xml_path = o.output_dir + "/arms.xml";
   if (std::FILE* f = std::fopen(xml_path.c_str(), "w")) {
@@ -251,9 +239,12 @@ int main(int argc, char** argv) {
   if (o.render && !render) std::fprintf(stderr, "arms_sim: warning: no filmstrip (%s)\n", error.c_str());
   std::function<void(arms::mujoco::World&, double)> frame;
   if (render) frame = [&film](arms::mujoco::World& w, double t) { film.capture(w, t); };
-  const int log_every = std::getenv("ARMS_SIM_LOG_EVERY") != nullptr ? std::atoi(std::getenv("ARMS_SIM_LOG_EVERY")) : 20;
-  const arms::mujoco::Summary s = runner.run(log, log_every > 0 ? log_every : 20, frame, length / 5.0 - 1e-6);
+  const arms::mujoco::Summary s = runner.run(log, 20, frame, length / 5.0 - 1e-6);
   std::fclose(log);
+  if (s.setup_failed) {
+    std::fprintf(stderr, "arms_sim: %s\n", s.why_failed.c_str());
+    return 1;
+  }
   if (!write_summary(o.output_dir + "/summary.json", s)) {
     std::fprintf(stderr, "arms_sim: cannot write summary.json\n");
     return 1;
@@ -274,8 +265,12 @@ int main(int argc, char** argv) {
               s.experiment.c_str(), s.passed ? "true" : "false", s.sim_time_s, s.real_time_factor, s.distance_m,
               s.planned_distance_m, s.heading_change_deg, s.planned_heading_change_deg, s.max_tilt_deg,
               s.controller_ns_median, s.passed ? "" : ": ", s.passed ? "" : s.why_failed.c_str());
-  if (std::getenv("ARMS_SIM_DEBUG") != nullptr) {
-    for (const auto& [t, j] : s.saturations) std::fprintf(stderr, "saturated: t %.4f s, %s\n", t, arms::mujoco::kMotorJointNames[j]);
+  if (!s.saturations.empty()) {
+    std::printf("first samples at |tau| = F:");
+    for (std::size_t i = 0; i < s.saturations.size() && i < 8; ++i) {
+      std::printf(" %s at %.4f s", arms::mujoco::kMotorJointNames[s.saturations[i].second], s.saturations[i].first);
+    }
+    std::printf("\n");
   }
   std::printf("max |tau|/F per motor:");
   for (double f : s.max_torque_fraction) std::printf(" %.2f", f);

@@ -32,7 +32,6 @@
 #include "arms/kinematics.hpp"
 #include "arms/motion.hpp"
 #include "arms/robot.hpp"
-#include "arms/robot/mass_properties.hpp"
 #include "drivers/board.hpp"
 #include "mujoco/arms_model.hpp"
 #include "mujoco/mujoco_backend.hpp"
@@ -103,6 +102,7 @@ struct Summary {
   // Not in summary.json (the log and the docs use them).
   double max_torque_fraction[robot::kJointCount] = {};
   bool torso_touched_ground = false;
+  bool setup_failed = false;  ///< the board or the controller could not be set up (arms_sim exits 1)
   std::string why_failed;
   std::vector<std::pair<double, std::size_t>> saturations;  ///< the first 64 (time, motor) at |tau| = F
 };
@@ -217,10 +217,12 @@ class Runner {
               double frame_every_s = 1e9) {
     Summary s;
     s.experiment = e_.name;
+    s.saturations.reserve(64);  // the loop does not allocate
     drivers::ChannelArray<double> channels = drivers::arms_default_channels<double>();
     MujocoBoard<double> board(channels, BackendConfig{&world_, 1});
     if (board.open() != drivers::BoardStatus::kOk) {
-      s.why_failed = "board open failed";
+      s.why_failed = "the MuJoCo board could not be opened";
+      s.setup_failed = true;
       return s;
     }
     drivers::JointReading<double> reading;
@@ -237,6 +239,7 @@ class Runner {
     robot::RobotController<double> controller(p, reading.angle);
     if (!controller.config().ok()) {
       s.why_failed = std::string("controller: ") + robot::to_string(controller.config().error);
+      s.setup_failed = true;
       return s;
     }
     (void)board.enable();

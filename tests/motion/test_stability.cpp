@@ -9,8 +9,6 @@
 #include <random>
 
 #include "arms/motion.hpp"
-#include "arms/motion/stability.hpp"
-#include "arms/robot/mass_properties.hpp"
 #include "support/test_config.hpp"
 
 namespace {

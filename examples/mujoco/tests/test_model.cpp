@@ -12,7 +12,6 @@
 
 #include "arms/kinematics.hpp"
 #include "arms/robot.hpp"
-#include "arms/robot/mass_properties.hpp"
 #include "mujoco/arms_model.hpp"
 #include "mujoco/world.hpp"
 #include "support/test_config.hpp"
