@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! Umbrella header of the motion/ area: scenarios as data (keyframes), their CSV form, their
-//! real-time interpolation into robot::RobotCommand (monotone C1), and the generators of the
-//! paper's configurations built with a KeyframeBuilder. See docs/motion.md.
+//! real-time interpolation into robot::RobotCommand (monotone C1), the generators of the
+//! paper's configurations built with a KeyframeBuilder, and their static-stability check.
+//! See docs/motion.md.
 #pragma once
 
 #include "arms/motion/generators.hpp"
@@ -10,3 +11,4 @@
 #include "arms/motion/scenario.hpp"
 #include "arms/motion/scenario_csv.hpp"
 #include "arms/motion/scenario_sampler.hpp"
+#include "arms/motion/stability.hpp"
