@@ -18,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include "arms/kinematics.hpp"
+#include "arms/robot/arms_geometry.hpp"
 
 #ifdef ARMS_BENCH_WITH_KDL
 #include <kdl/chainiksolverpos_lma.hpp>
@@ -66,7 +67,7 @@ void time_per_q(benchmark::State& state, const Params& p, std::uint64_t seed, Ca
 // ---- Arm 2 / 3 (leg arm) ----
 template <typename S>
 void bm_leg_ik(benchmark::State& state) {
-  const auto p = kin::arms_arm2();
+  const auto p = arms::robot::arms_arm2();
   const kin::LegArm<S> arm(p.cast<S>());
   const kin::LegArmd armd(p);
   std::vector<Eigen::Matrix<S, 3, 1>> targets, starts;
@@ -81,19 +82,19 @@ void bm_leg_ik(benchmark::State& state) {
 }
 template <typename S>
 void bm_leg_fk(benchmark::State& state) {
-  time_per_q<S, kin::LegArm>(state, kin::arms_arm2(), 3,
+  time_per_q<S, kin::LegArm>(state, arms::robot::arms_arm2(), 3,
                     [](const auto& arm, const auto& q) { return arm.fk(q); });
 }
 template <typename S>
 void bm_leg_jacobian(benchmark::State& state) {
-  time_per_q<S, kin::LegArm>(state, kin::arms_arm2(), 4,
+  time_per_q<S, kin::LegArm>(state, arms::robot::arms_arm2(), 4,
                     [](const auto& arm, const auto& q) { return arm.jacobian(q); });
 }
 
 // ---- Arm 1 (wheel arm) ----
 template <typename S>
 void bm_wheel_ik(benchmark::State& state) {
-  const auto p = kin::arms_arm1();
+  const auto p = arms::robot::arms_arm1();
   const kin::WheelArm<S> arm(p.cast<S>());
   const kin::WheelArmd armd(p);
   std::vector<kin::WheelTarget<S>> targets;
@@ -112,19 +113,19 @@ void bm_wheel_ik(benchmark::State& state) {
 }
 template <typename S>
 void bm_wheel_fk(benchmark::State& state) {
-  time_per_q<S, kin::WheelArm>(state, kin::arms_arm1(), 7,
+  time_per_q<S, kin::WheelArm>(state, arms::robot::arms_arm1(), 7,
                     [](const auto& arm, const auto& q) { return arm.fk(q); });
 }
 template <typename S>
 void bm_wheel_jacobian(benchmark::State& state) {
-  time_per_q<S, kin::WheelArm>(state, kin::arms_arm1(), 8,
+  time_per_q<S, kin::WheelArm>(state, arms::robot::arms_arm1(), 8,
                     [](const auto& arm, const auto& q) { return arm.jacobian(q); });
 }
 
 // ---- Arm 4 (pan-tilt arm) ----
 template <typename S>
 void bm_pan_tilt_ik(benchmark::State& state) {
-  const auto p = kin::arms_arm4();
+  const auto p = arms::robot::arms_arm4();
   const kin::PanTiltArm<S> arm(p.cast<S>());
   const kin::PanTiltArmd armd(p);
   std::vector<Eigen::Matrix<S, 3, 1>> targets;
@@ -140,12 +141,12 @@ void bm_pan_tilt_ik(benchmark::State& state) {
 }
 template <typename S>
 void bm_pan_tilt_fk(benchmark::State& state) {
-  time_per_q<S, kin::PanTiltArm>(state, kin::arms_arm4(), 11,
+  time_per_q<S, kin::PanTiltArm>(state, arms::robot::arms_arm4(), 11,
                     [](const auto& arm, const auto& q) { return arm.fk_pose(q); });
 }
 template <typename S>
 void bm_pan_tilt_jacobian(benchmark::State& state) {
-  time_per_q<S, kin::PanTiltArm>(state, kin::arms_arm4(), 12,
+  time_per_q<S, kin::PanTiltArm>(state, arms::robot::arms_arm4(), 12,
                     [](const auto& arm, const auto& q) { return arm.jacobian(q); });
 }
 
@@ -192,10 +193,10 @@ void kdl_lma(benchmark::State& state, const Params& p, std::uint64_t seed) {
   }
   state.counters["failed_fraction"] = static_cast<double>(failed) / static_cast<double>(i ? i : 1);
 }
-void bm_kdl_lma_wheel(benchmark::State& s) { kdl_lma<kin::WheelArmParametersd, kin::WheelArmd>(s, kin::arms_arm1(), 5); }
-void bm_kdl_lma_leg(benchmark::State& s) { kdl_lma<kin::LegArmParametersd, kin::LegArmd>(s, kin::arms_arm2(), 1); }
+void bm_kdl_lma_wheel(benchmark::State& s) { kdl_lma<kin::WheelArmParametersd, kin::WheelArmd>(s, arms::robot::arms_arm1(), 5); }
+void bm_kdl_lma_leg(benchmark::State& s) { kdl_lma<kin::LegArmParametersd, kin::LegArmd>(s, arms::robot::arms_arm2(), 1); }
 void bm_kdl_lma_pan_tilt(benchmark::State& s) {
-  kdl_lma<kin::PanTiltArmParametersd, kin::PanTiltArmd>(s, kin::arms_arm4(), 9);
+  kdl_lma<kin::PanTiltArmParametersd, kin::PanTiltArmd>(s, arms::robot::arms_arm4(), 9);
 }
 BENCHMARK(bm_kdl_lma_wheel);
 BENCHMARK(bm_kdl_lma_leg);
@@ -236,7 +237,7 @@ kin::TorsoPosed to_pose(const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
 }
 
 std::vector<Case> cases(double spread) {
-  const kin::WholeBodyd body;
+  const kin::WholeBodyd body(arms::robot::arms_whole_body());
   const auto& p = body.parameters();
   std::mt19937_64 rng(77);
   auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -300,7 +301,7 @@ kin::GroundContacts<S> cast(const kin::GroundContactsd& c) {
 
 template <typename S>
 void bm_whole_body_torso_ik(benchmark::State& state) {
-  const kin::WholeBody<S> body(kin::arms_whole_body<S>());
+  const kin::WholeBody<S> body(arms::robot::arms_whole_body<S>());
   const auto cs = wb::cases(1.0);
   std::size_t i = 0;
   for (auto _ : state) {
@@ -312,7 +313,7 @@ void bm_whole_body_torso_ik(benchmark::State& state) {
 }
 template <typename S>
 void bm_whole_body_solve(benchmark::State& state) {
-  const kin::WholeBody<S> body(kin::arms_whole_body<S>());
+  const kin::WholeBody<S> body(arms::robot::arms_whole_body<S>());
   const auto cs = wb::cases(static_cast<double>(state.range(0)) / 100.0);
   struct Input {
     kin::TorsoPose<S> start;

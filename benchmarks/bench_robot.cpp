@@ -38,13 +38,13 @@ struct Recording {
 
 arms::robot::RobotParameters<double> parameters(arms::TrajectoryMode mode) {
   auto p = arms::robot::arms_robot<double>();
-  for (auto& j : p.joints) j.trajectory.mode = mode;
+  for (auto& j : p.joints) j.mode = mode;
   return p;
 }
 
 Recording record(arms::TrajectoryMode mode) {
   const std::array<double, kJointCount> stand = {0.3, -0.9, 0.0, -0.2, 0.6, -1.2, 0.2, 0.6, -1.2, 0.0, 0.3, 0.0};
-  const auto k = arms::kinematics::arms_whole_body<double>();
+  const auto k = arms::robot::arms_whole_body<double>();
   const arms::kinematics::WheelArm<double> arm1(k.arm1);
   const arms::kinematics::LegArm<double> arm2(k.arm2), arm3(k.arm3);
   const arms::kinematics::PanTiltArm<double> arm4(k.arm4);
@@ -78,7 +78,7 @@ Recording record(arms::TrajectoryMode mode) {
       for (std::size_t j = 0; j < kJointCount; ++j) m[j] = plants[j].angle();
       r.measured.push_back(m);
       robot.control(m, out);
-      for (std::size_t j = 0; j < kJointCount; ++j) plants[j].step(out.torque[j]);
+      for (std::size_t j = 0; j < kJointCount; ++j) plants[j].step(out.tau[j]);
     }
   }
   return r;
@@ -97,7 +97,7 @@ void bm_robot_period(benchmark::State& state, arms::TrajectoryMode mode) {
   }
   const auto p = arms::robot::arms_robot<Scalar>();
   auto params = p;
-  for (auto& j : params.joints) j.trajectory.mode = mode;
+  for (auto& j : params.joints) j.mode = mode;
   arms::robot::RobotController<Scalar> robot(params, measured[0]);
   if (!robot.config().ok()) state.SkipWithError("invalid parameters");
   arms::robot::ServoOutput<Scalar> out;
@@ -109,7 +109,7 @@ void bm_robot_period(benchmark::State& state, arms::TrajectoryMode mode) {
       robot.control(measured[kDecimation * n + static_cast<std::size_t>(i)], out);
       faults |= out.any & arms::robot::fault::kFaultBits;
     }
-    benchmark::DoNotOptimize(out.torque.data());
+    benchmark::DoNotOptimize(out.tau.data());
     benchmark::ClobberMemory();
     if (++n == commands.size()) {
       n = 0;

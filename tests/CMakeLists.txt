@@ -48,3 +48,24 @@ add_subdirectory(package)
 if(ARMS_BUILD_EXAMPLES)
   add_subdirectory(cli)
 endif()
+
+# The layer order of include/arms/ (cmake/layers.cmake): no header includes one from a higher
+# layer, every header includes arms/config.hpp, the servo's closure holds no solver. The
+# fixture is a tree with one broken include and one servo that reaches a solver: the check
+# must name both (an oracle for the check itself).
+add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DARMS_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+         -P ${PROJECT_SOURCE_DIR}/cmake/layers.cmake)
+add_test(NAME layers.check_fails_on_a_broken_tree COMMAND ${CMAKE_COMMAND}
+         -DARMS_INCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layers/fixture/include
+         -P ${PROJECT_SOURCE_DIR}/cmake/layers.cmake)
+set_tests_properties(layers.check_fails_on_a_broken_tree PROPERTIES PASS_REGULAR_EXPRESSION
+  "arms/kinematics/solver.hpp: includes \"arms/robot/high.hpp\" from a higher layer.*arms/robot/robot_servo.hpp: its include closure holds \"arms/kinematics/solver.hpp\"")
+
+# Below C++17 a header stops at arms/config.hpp's #error, not at raw template errors.
+get_target_property(ARMS_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(header arms/control/psmc.hpp arms/robot/robot_servo.hpp arms/arms.hpp)
+  string(REPLACE "/" "." name "${header}")
+  add_test(NAME cxx17_error.${name} COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+           -DARMS_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE_DIR=${ARMS_EIGEN_INCLUDE}
+           -DHEADER=${header} -P ${PROJECT_SOURCE_DIR}/cmake/check_cxx17_error.cmake)
+endforeach()

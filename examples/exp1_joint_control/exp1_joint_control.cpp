@@ -47,8 +47,9 @@
 #include <string_view>
 #include <vector>
 
+#include "arms/control/joint_controller.hpp"
+#include "arms/robot/arms_gains.hpp"
 #include "arms/robot/arms_joints.hpp"
-#include "arms/robot/joint_controller.hpp"
 #include "arms/sim/joint_plant.hpp"
 
 namespace {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! arms_kinematics: FK and closed-form IK of one ARMS arm over CSV, with the
-//! ARMS default geometry (include/arms/kinematics/arms_geometry.hpp, assumed
+//! ARMS default geometry (include/arms/robot/arms_geometry.hpp, assumed
 //! numbers) and Table I's joint limits.
 //!
 //!   arms_kinematics fk --arm N < angles.csv  > targets.csv
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "arms/kinematics.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "../replay/csv.hpp"
 
 namespace {
@@ -149,9 +150,9 @@ void run(bool forward, int arm_number, std::FILE* in, std::FILE* out) {
   if (!forward) header += ",status,error";
   writer.text(header + "\n");
 
-  const kin::WheelArmd arm1(kin::arms_arm1());
-  const kin::LegArmd leg(arm_number == 3 ? kin::arms_arm3() : kin::arms_arm2());
-  const kin::PanTiltArmd arm4(kin::arms_arm4());
+  const kin::WheelArmd arm1(arms::robot::arms_arm1());
+  const kin::LegArmd leg(arm_number == 3 ? arms::robot::arms_arm3() : arms::robot::arms_arm2());
+  const kin::PanTiltArmd arm4(arms::robot::arms_arm4());
   Eigen::Vector3d current = arm_number == 1 ? start_angles(arm1) : start_angles(leg);
   Eigen::Vector2d current4(0.0, 0.0);
   double v[4] = {0, 0, 0, 0};

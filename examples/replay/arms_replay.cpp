@@ -33,8 +33,9 @@
 #include <string_view>
 #include <vector>
 
+#include "arms/control/joint_controller.hpp"
+#include "arms/robot/arms_gains.hpp"
 #include "arms/robot/arms_joints.hpp"
-#include "arms/robot/joint_controller.hpp"
 #include "arms/sim/joint_plant.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
 #include "csv.hpp"
@@ -151,7 +152,7 @@ void print_help() {
       "                       after saturation (default: 3/w; theta32: %g)\n"
       "  --torque-limit NM    torque saturation F, Nm, > 0 (default: Table I's; theta32: %g)\n"
       "  --hold NAME          linear (default) or zero-order: how the T-rate reference is held\n"
-      "                       for the Tc-rate controller (see arms/robot/joint_controller.hpp)\n"
+      "                       for the Tc-rate controller (see arms/control/joint_controller.hpp)\n"
       "  Measured angle, open loop: the input column theta (rad). Every controller sample\n"
       "                       of a row uses that row's theta (with --decimation 1, one\n"
       "                       controller step per theta[k], theta_ref[k]). nan/inf in theta\n"

@@ -382,7 +382,7 @@ int main(int argc, char** argv) {
       }
       if (channel.read(frame)) (void)servo.set_reference(frame);
       servo.control(angle, out);
-      const arms::drivers::BoardStatus written = board.write(out.torque);
+      const arms::drivers::BoardStatus written = board.write(out.tau);
       watchdog.kick();
       if (k % static_cast<std::uint64_t>(options.log_every) == 0) {
         LogRow row;
@@ -391,7 +391,7 @@ int main(int argc, char** argv) {
         row.board = read != arms::drivers::BoardStatus::kOk ? read : written;
         row.reference = out.reference;
         row.angle = r.angle;
-        row.torque = out.torque;
+        row.torque = out.tau;
         row.faults = out.faults;
         (void)ring.push(row);  // wait-free; a full ring drops the row (counted)
       }

@@ -143,7 +143,7 @@ int check(const char* path) {
     std::cerr << path << ": " << r.message() << "\n";
     return 2;
   }
-  const auto body = kinematics::arms_whole_body<double>();
+  const auto body = robot::arms_whole_body<double>();
   const kinematics::WheelArmd a1(body.arm1);
   const kinematics::LegArmd a2(body.arm2), a3(body.arm3);
   const kinematics::PanTiltArmd a4(body.arm4);

@@ -3,6 +3,8 @@
 //! Everything in arms_control.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include "arms/control.hpp"
 #include "arms/io.hpp"
 #include "arms/kinematics.hpp"

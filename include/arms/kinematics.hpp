@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! Umbrella header of the kinematics/ area: closed-form IK, FK and Jacobians
-//! of the four ARMS arms (paper Fig. 3, "inverse kinematics") and their ARMS defaults.
+//! of the four ARMS arms (paper Fig. 3, "inverse kinematics") (the ARMS values are robot/arms_geometry.hpp).
 #pragma once
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/config.hpp"
+
+#include "arms/kinematics/arm_geometry.hpp"
 #include "arms/kinematics/ik_result.hpp"
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"

@@ -5,5 +5,7 @@
 //! generators of the paper's configurations. See docs/motion.md.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include "arms/motion/generators.hpp"
 #include "arms/motion/scenario.hpp"

@@ -3,6 +3,8 @@
 //! Umbrella header of the trajectory/ area: joint limits, step 1, step 2, and their composition.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include "arms/trajectory/angle_limit_filter.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"

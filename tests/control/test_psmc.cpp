@@ -219,7 +219,7 @@ TEST(PsmcValidate, InvalidControllerOutputsZeroTorque) {
   Psmc<double> c(bad, 0.00025, 0.5);
   EXPECT_EQ(c.config_error(), PsmcConfigError::kNegativeGain);
   Psmc<double> unconfigured;
-  EXPECT_NE(unconfigured.config_error(), PsmcConfigError::kNone);
+  EXPECT_EQ(unconfigured.config_error(), PsmcConfigError::kNotConfigured);  // a real "not configured"
   for (Psmc<double>* p : {&c, &unconfigured}) {
     for (const double x : {0.0, 1.0, std::nan(""), 1e300}) {
       const PsmcSample<double> s = p->step(x, 2.0);

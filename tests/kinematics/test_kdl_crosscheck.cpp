@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "arms/kinematics.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "support/kdl_chains.hpp"
 #include "support/test_config.hpp"
 
@@ -51,7 +52,7 @@ struct Worst {
 class KdlCrossCheck : public ::testing::TestWithParam<int> {};
 
 TEST_P(KdlCrossCheck, LegArms) {
-  for (const auto& base : {arms::kinematics::arms_arm2(), arms::kinematics::arms_arm3()}) {
+  for (const auto& base : {arms::robot::arms_arm2(), arms::robot::arms_arm3()}) {
     const auto p = GetParam() == 0 ? base : tilt(base, 0.7);
     const arms::kinematics::LegArmd arm(p);
     const KDL::Chain chain = arms::test::kdl_chain(p);
@@ -79,7 +80,7 @@ TEST_P(KdlCrossCheck, LegArms) {
 }
 
 TEST_P(KdlCrossCheck, WheelArm) {
-  const auto base = arms::kinematics::arms_arm1();
+  const auto base = arms::robot::arms_arm1();
   const auto p = GetParam() == 0 ? base : tilt(base, -0.5);
   const arms::kinematics::WheelArmd arm(p);
   const KDL::Chain chain = arms::test::kdl_chain(p);
@@ -111,7 +112,7 @@ TEST_P(KdlCrossCheck, WheelArm) {
 }
 
 TEST_P(KdlCrossCheck, PanTiltArm) {
-  const auto base = arms::kinematics::arms_arm4();
+  const auto base = arms::robot::arms_arm4();
   const auto p = GetParam() == 0 ? base : tilt(base, 1.1);
   const arms::kinematics::PanTiltArmd arm(p);
   const KDL::Chain chain = arms::test::kdl_chain(p);

@@ -17,7 +17,7 @@
 
 #include <Eigen/Geometry>
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "support/test_config.hpp"
 
 namespace {
@@ -60,7 +60,7 @@ Vector3d fk_oracle(const LegArmParametersd& p, const Vector3d& q) {
 
 // A non-trivial geometry: tilted mount, signs, offsets (everything a CAD model may change).
 LegArmParametersd odd_geometry() {
-  LegArmParametersd p = arms::kinematics::arms_arm2();
+  LegArmParametersd p = arms::robot::arms_arm2();
   p.mount_rotation = (Eigen::AngleAxisd(0.3, Vector3d(1, 2, 3).normalized())).toRotationMatrix();
   p.mount_position = Vector3d(0.1, -0.2, 0.05);
   p.hip_offset = 0.03;
@@ -75,8 +75,8 @@ class LegArmParam : public ::testing::TestWithParam<int> {
  protected:
   LegArmParametersd params() const {
     switch (GetParam()) {
-      case 0: return arms::kinematics::arms_arm2();
-      case 1: return arms::kinematics::arms_arm3();
+      case 0: return arms::robot::arms_arm2();
+      case 1: return arms::robot::arms_arm3();
       default: return odd_geometry();
     }
   }
@@ -211,7 +211,7 @@ INSTANTIATE_TEST_SUITE_P(Arms, LegArmParam, ::testing::Values(0, 1, 2));
 // Without joint limits and with d = 0 the workspace is a spherical shell about
 // the hip: the answer to an outside target is the nearest point of the shell.
 TEST(LegArm, UnreachableTargetGoesToTheNearestPointOfTheShell) {
-  LegArmParametersd p = arms::kinematics::arms_arm2();
+  LegArmParametersd p = arms::robot::arms_arm2();
   p.hip_offset = 0;
   p.angle_min = {-kPi, -kPi, -kPi};
   p.angle_max = {kPi, kPi, kPi};
@@ -231,7 +231,7 @@ TEST(LegArm, UnreachableTargetGoesToTheNearestPointOfTheShell) {
 }
 
 TEST(LegArm, FullyStretchedAndFoldedTargets) {
-  const LegArmParametersd p = arms::kinematics::arms_arm2();
+  const LegArmParametersd p = arms::robot::arms_arm2();
   const LegArmd arm(p);
   for (const double q1 : {-1.5, -0.5, 0.0, 0.5}) {
     for (const double q2 : {-1.9, -0.7, 0.0, 1.2, 1.9}) {
@@ -258,7 +258,7 @@ TEST(LegArm, FullyStretchedAndFoldedTargets) {
 
 // d = 0 and the target on the abduction axis: the abduction is undetermined and kept.
 TEST(LegArm, TargetOnTheAbductionAxisKeepsTheCurrentAbduction) {
-  LegArmParametersd p = arms::kinematics::arms_arm2();
+  LegArmParametersd p = arms::robot::arms_arm2();
   p.hip_offset = 0;
   const LegArmd arm(p);
   for (const double q1 : {-1.2, -0.3, 0.4}) {
@@ -278,7 +278,7 @@ TEST(LegArm, TargetOnTheAbductionAxisKeepsTheCurrentAbduction) {
 
 // With d != 0: a target inside the cylinder the hip offset sweeps (on the axis itself too).
 TEST(LegArm, TargetInsideTheHipOffsetCylinder) {
-  const LegArmParametersd p = arms::kinematics::arms_arm2();
+  const LegArmParametersd p = arms::robot::arms_arm2();
   const LegArmd arm(p);
   for (const double x : {-0.25, 0.25}) {
     const Vector3d target = p.mount_position + Vector3d(x, 0, 0);
@@ -292,7 +292,7 @@ TEST(LegArm, TargetInsideTheHipOffsetCylinder) {
 }
 
 TEST(LegArm, JointLimitTargetsAreClampedAndReported) {
-  const LegArmParametersd p = arms::kinematics::arms_arm2();
+  const LegArmParametersd p = arms::robot::arms_arm2();
   const LegArmd arm(p);
   // The foot far to the inside (+y) needs theta21 well beyond its 30 deg inward limit.
   LegArmParametersd wide = p;
@@ -308,7 +308,7 @@ TEST(LegArm, JointLimitTargetsAreClampedAndReported) {
 }
 
 TEST(LegArm, NonFiniteInputIsRejected) {
-  const LegArmd arm(arms::kinematics::arms_arm2());
+  const LegArmd arm(arms::robot::arms_arm2());
   const double nan = std::nan("");
   const auto r = arm.ik(Vector3d(nan, 0, 0), Vector3d(0.1, 0.2, 0.3));
   EXPECT_EQ(r.status, IkStatus::kInvalidTarget);
@@ -322,8 +322,8 @@ TEST(LegArm, NonFiniteInputIsRejected) {
 
 // Arm 3 is the exact mirror image of Arm 2: same foot mirrored in y for (-q1, q2, q3).
 TEST(LegArm, Arm3MirrorsArm2Exactly) {
-  const LegArmParametersd p2 = arms::kinematics::arms_arm2();
-  const LegArmParametersd p3 = arms::kinematics::arms_arm3();
+  const LegArmParametersd p2 = arms::robot::arms_arm2();
+  const LegArmParametersd p3 = arms::robot::arms_arm3();
   const LegArmd arm2(p2), arm3(p3);
   const Eigen::Vector3d m(1, -1, 1);
   std::mt19937_64 rng(arms::test::kSeed + 8);
@@ -342,7 +342,7 @@ TEST(LegArm, Arm3MirrorsArm2Exactly) {
 }
 
 TEST(LegArm, FloatAgreesWithDouble) {
-  const LegArmParametersd p = arms::kinematics::arms_arm2();
+  const LegArmParametersd p = arms::robot::arms_arm2();
   const LegArmd arm(p);
   const arms::kinematics::LegArmf armf(p.cast<float>());
   std::mt19937_64 rng(arms::test::kSeed + 9);
@@ -357,25 +357,25 @@ TEST(LegArm, FloatAgreesWithDouble) {
 
 TEST(LegArm, ValidateRejectsBadParameters) {
   using arms::kinematics::GeometryError;
-  LegArmParametersd p = arms::kinematics::arms_arm2();
+  LegArmParametersd p = arms::robot::arms_arm2();
   p.thigh = 0;
   EXPECT_EQ(p.validate(), GeometryError::kLengthNotPositive);
-  p = arms::kinematics::arms_arm2();
+  p = arms::robot::arms_arm2();
   p.axis_sign[1] = 0.5;
   EXPECT_EQ(p.validate(), GeometryError::kAxisSignInvalid);
-  p = arms::kinematics::arms_arm2();
+  p = arms::robot::arms_arm2();
   p.mount_rotation(0, 1) = 0.5;
   EXPECT_EQ(p.validate(), GeometryError::kMountNotRotation);
-  p = arms::kinematics::arms_arm2();
+  p = arms::robot::arms_arm2();
   p.mount_rotation = -Eigen::Matrix3d::Identity();
   EXPECT_EQ(p.validate(), GeometryError::kMountNotRotation);
-  p = arms::kinematics::arms_arm2();
+  p = arms::robot::arms_arm2();
   p.angle_min[2] = p.angle_max[2];
   EXPECT_EQ(p.validate(), GeometryError::kAngleRangeEmpty);
-  p = arms::kinematics::arms_arm2();
+  p = arms::robot::arms_arm2();
   p.angle_max[0] = 4.0;
   EXPECT_EQ(p.validate(), GeometryError::kAngleRangeTooWide);
-  p = arms::kinematics::arms_arm2();
+  p = arms::robot::arms_arm2();
   p.hip_offset = std::nan("");
   EXPECT_EQ(p.validate(), GeometryError::kNotFinite);
 }

@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "support/test_config.hpp"
 
 namespace {
@@ -36,7 +36,7 @@ bool inside(const PanTiltArmParametersd& p, const Vector2d& q) {
 }
 
 PanTiltArmParametersd odd_geometry() {
-  PanTiltArmParametersd p = arms::kinematics::arms_arm4();
+  PanTiltArmParametersd p = arms::robot::arms_arm4();
   p.mount_rotation = Eigen::AngleAxisd(0.5, Vector3d(1, -1, 2).normalized()).toRotationMatrix();
   p.mount_position = Vector3d(0.01, 0.03, 0.1);
   p.shoulder_offset = -0.02;
@@ -55,7 +55,7 @@ Eigen::Matrix3d rotation_oracle(const PanTiltArmParametersd& p, const Vector2d& 
 
 class PanTiltParam : public ::testing::TestWithParam<int> {
  protected:
-  PanTiltArmParametersd params() const { return GetParam() == 0 ? arms::kinematics::arms_arm4() : odd_geometry(); }
+  PanTiltArmParametersd params() const { return GetParam() == 0 ? arms::robot::arms_arm4() : odd_geometry(); }
 };
 
 TEST_P(PanTiltParam, FkMatchesRotationComposition) {
@@ -161,7 +161,7 @@ TEST_P(PanTiltParam, OffSphereTargetsGoToTheNearestPoint) {
 INSTANTIATE_TEST_SUITE_P(Arms, PanTiltParam, ::testing::Values(0, 1));
 
 TEST(PanTiltArm, PointingAlongTheYawAxisKeepsTheCurrentYaw) {
-  const PanTiltArmParametersd p = arms::kinematics::arms_arm4();
+  const PanTiltArmParametersd p = arms::robot::arms_arm4();
   const PanTiltArmd arm(p);
   for (const double yaw : {-2.5, 0.0, 1.0}) {
     const Vector3d up = arm.shoulder() + Vector3d(0, 0, p.link_length);
@@ -186,7 +186,7 @@ TEST(PanTiltArm, PointingAlongTheYawAxisKeepsTheCurrentYaw) {
 }
 
 TEST(PanTiltArm, DirectionIkAndJointLimits) {
-  PanTiltArmParametersd p = arms::kinematics::arms_arm4();
+  PanTiltArmParametersd p = arms::robot::arms_arm4();
   const PanTiltArmd arm(p);
   std::mt19937_64 rng(arms::test::kSeed + 26);
   for (long i = 0; i < arms::test::scaled(10000); ++i) {
@@ -213,7 +213,7 @@ TEST(PanTiltArm, DirectionIkAndJointLimits) {
 }
 
 TEST(PanTiltArm, NonFiniteInputIsRejected) {
-  const PanTiltArmd arm(arms::kinematics::arms_arm4());
+  const PanTiltArmd arm(arms::robot::arms_arm4());
   const auto r = arm.ik(Vector3d(std::nan(""), 0, 0), Vector2d(0.1, 0.2));
   EXPECT_EQ(r.status, IkStatus::kInvalidTarget);
   EXPECT_EQ(r.q, Vector2d(0.1, 0.2));

@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "support/test_config.hpp"
 
 namespace {
@@ -43,7 +43,7 @@ bool inside(const WheelArmParametersd& p, const Vector3d& q) {
 }
 
 WheelArmParametersd odd_geometry() {
-  WheelArmParametersd p = arms::kinematics::arms_arm1();
+  WheelArmParametersd p = arms::robot::arms_arm1();
   p.mount_rotation = Eigen::AngleAxisd(-0.4, Vector3d(0.2, 1, -0.5).normalized()).toRotationMatrix();
   p.mount_position = Vector3d(0.3, 0.02, -0.05);
   p.lateral_offset = 0.015;
@@ -71,7 +71,7 @@ OraclePose fk_oracle(const WheelArmParametersd& p, const Vector3d& q) {
 
 class WheelArmParam : public ::testing::TestWithParam<int> {
  protected:
-  WheelArmParametersd params() const { return GetParam() == 0 ? arms::kinematics::arms_arm1() : odd_geometry(); }
+  WheelArmParametersd params() const { return GetParam() == 0 ? arms::robot::arms_arm1() : odd_geometry(); }
 };
 
 TEST_P(WheelArmParam, FkMatchesRotationComposition) {
@@ -155,7 +155,7 @@ TEST_P(WheelArmParam, JacobianMatchesCentralDifferences) {
 INSTANTIATE_TEST_SUITE_P(Arms, WheelArmParam, ::testing::Values(0, 1));
 
 TEST(WheelArm, ContactIsOneRadiusBelowAnUprightWheel) {
-  const WheelArmParametersd p = arms::kinematics::arms_arm1();
+  const WheelArmParametersd p = arms::robot::arms_arm1();
   const WheelArmd arm(p);
   // Shank vertical (phi1 + phi2 = 0): the axle is horizontal for any steering angle.
   for (const double steer : {-2.0, -0.5, 0.0, 1.0, 3.0}) {
@@ -183,7 +183,7 @@ TEST(WheelArm, ContactIsOneRadiusBelowAnUprightWheel) {
 }
 
 TEST(WheelArm, HorizontalShankIsSingularForTheHeading) {
-  const WheelArmd arm(arms::kinematics::arms_arm1());
+  const WheelArmd arm(arms::robot::arms_arm1());
   // phi1 + phi2 = pi/2: the shank points backwards horizontally; heading +-90 deg only.
   const Vector3d q(kPi / 2, 0.0, 0.3);
   WheelTargetd target = arm.fk(q);
@@ -201,7 +201,7 @@ TEST(WheelArm, HorizontalShankIsSingularForTheHeading) {
 }
 
 TEST(WheelArm, OffPlaneAndOutOfReachTargetsAreProjected) {
-  const WheelArmParametersd p = arms::kinematics::arms_arm1();
+  const WheelArmParametersd p = arms::robot::arms_arm1();
   const WheelArmd arm(p);
   WheelTargetd target = arm.fk(Vector3d(0.3, 0.4, 0.2));
   target.position[1] += 0.05;  // off the arm's plane
@@ -228,7 +228,7 @@ TEST(WheelArm, OffPlaneAndOutOfReachTargetsAreProjected) {
 }
 
 TEST(WheelArm, NonFiniteInputIsRejected) {
-  const WheelArmd arm(arms::kinematics::arms_arm1());
+  const WheelArmd arm(arms::robot::arms_arm1());
   const auto r = arm.ik(WheelTargetd{Vector3d(0.2, 0, -0.3), std::nan("")}, Vector3d(0.1, 0.2, 0.3));
   EXPECT_EQ(r.status, IkStatus::kInvalidTarget);
   EXPECT_EQ(r.q, Vector3d(0.1, 0.2, 0.3));

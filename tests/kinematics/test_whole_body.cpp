@@ -6,6 +6,7 @@
 // FromTwoVectors, a random yaw and planar offset). Oracles: per-arm FK mapped to
 // the ground frame with that rotation, Eigen::AngleAxis for the Euler convention.
 #include "arms/kinematics/whole_body.hpp"
+#include "arms/robot/arms_geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -147,7 +148,7 @@ TEST(WholeBody, TorsoRotationIsZyxEuler) {
 }
 
 TEST(WholeBody, DirectProblemReproducesContactsOfRandomConfigurations) {
-  const kin::WholeBodyd body;
+  const kin::WholeBodyd body(arms::robot::arms_whole_body());
   ASSERT_EQ(body.parameters().validate(), kin::GeometryError::kNone);
   std::mt19937_64 rng(arms::test::kSeed + 401);
   long tested = 0, ok_random_start = 0;
@@ -189,7 +190,7 @@ TEST(WholeBody, DirectProblemReproducesContactsOfRandomConfigurations) {
 }
 
 TEST(WholeBody, DirectProblemUnreachableTorsoPoseStaysInLimits) {
-  const kin::WholeBodyd body;
+  const kin::WholeBodyd body(arms::robot::arms_whole_body());
   std::mt19937_64 rng(arms::test::kSeed + 402);
   for (long i = 0; i < arms::test::scaled(2000); ++i) {
     const auto config = config_from_joints(body, random_joints(body.parameters(), rng), rng);
@@ -212,7 +213,7 @@ TEST(WholeBody, DirectProblemUnreachableTorsoPoseStaysInLimits) {
 // Warm starts `spread` x (2 cm, 0.05 rad torso; 0.3 rad Arm 4) from a pose that reaches; returns the
 // fraction reached. Every answer, reached or not, is checked against the per-arm FK.
 double inverse_reaches(double spread, std::uint64_t seed) {
-  const kin::WholeBodyd body;
+  const kin::WholeBodyd body(arms::robot::arms_whole_body());
   EXPECT_EQ(body.settings().validate(), kin::WholeBodySettingsError::kNone);
   std::mt19937_64 rng(seed);
   long tested = 0, reached = 0, iterations = 0, max_iterations = 0;
@@ -287,7 +288,7 @@ TEST(WholeBody, InverseProblemReachesRandomReachablePoses) {
 }
 
 TEST(WholeBody, InverseProblemUnreachableGivesClosestInsideLimits) {
-  const kin::WholeBodyd body;
+  const kin::WholeBodyd body(arms::robot::arms_whole_body());
   std::mt19937_64 rng(arms::test::kSeed + 404);
   long tested = 0;
   for (long i = 0; i < arms::test::scaled(2000); ++i) {

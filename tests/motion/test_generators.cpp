@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "support/test_config.hpp"
 
@@ -41,7 +41,7 @@ struct Tracked {
 
 // Samples every 0.5 ms, IK of every arm tracked from nominal_joints(); asserts kOk, finite, rates.
 Tracked track(const Scenario& scenario, const std::string& name) {
-  const auto body = kinematics::arms_whole_body<double>();
+  const auto body = robot::arms_whole_body<double>();
   const kinematics::WheelArmd a1(body.arm1);
   const kinematics::LegArmd a2(body.arm2), a3(body.arm3);
   const kinematics::PanTiltArmd a4(body.arm4);
@@ -159,7 +159,7 @@ TEST(Generators, StandingKeepsTheContactsOnTheGround) {
   const Generated g = motion::stand_up(p);
   ASSERT_TRUE(g.ok());
   const motion::Stance& s = p.stance;
-  const double r = kinematics::arms_arm1<double>().wheel_radius;
+  const double r = robot::arms_arm1<double>().wheel_radius;
   const double heights[2] = {s.height, p.raised_height};
   for (std::size_t k = 0; k < 2; ++k) {
     const motion::Keyframe& key = g.scenario.keyframes()[k];

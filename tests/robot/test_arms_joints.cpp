@@ -165,4 +165,13 @@ TEST(ArmsJoints, AssumedAccelerationLimitAndItsStop) {
   EXPECT_NEAR(arms::robot::arms_joint("wheel")->limits.torque_max / 0.05, 400.0, 40.0);
 }
 
+// The assumed inertias are their own column: 0.05 kg m^2 behind the SGM7A-01 (20.8 Nm) joints and
+// the SGM7A-04 wheel, 0.025 kg m^2 behind the SGM7A-A5 (10.6 Nm) joints (the file comment's values).
+TEST(ArmsJoints, AssumedInertiaPerMotorModel) {
+  for (const JointSpec& spec : arms::robot::kArmsJoints) {
+    const double expected = spec.motor == std::string_view(kMA5) ? 0.025 : 0.05;
+    EXPECT_EQ(spec.inertia, expected) << spec.name;
+  }
+}
+
 }  // namespace

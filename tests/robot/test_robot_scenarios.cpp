@@ -78,9 +78,9 @@ Run run(const arms::motion::Scenario& scenario, const std::string& name) {
           ADD_FAILURE() << name << " k=" << k << " motor " << j << " faults " << out.faults[j];
           return r;
         }
-        EXPECT_LE(std::fabs(out.torque[j]), p.joints[j].limits.torque_max);
+        EXPECT_LE(std::fabs(out.tau[j]), p.joints[j].limits.torque_max);
         r.worst_tracking = std::fmax(r.worst_tracking, std::fabs(out.reference[j] - m[j]));
-        plants[j].step(out.torque[j]);
+        plants[j].step(out.tau[j]);
       }
     }
   }

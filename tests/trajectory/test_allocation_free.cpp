@@ -9,10 +9,12 @@
 #include <random>
 #include <vector>
 
+#include "arms/control/joint_controller.hpp"
 #include "arms/control/psmc.hpp"
 #include "arms/kinematics.hpp"
 #include "arms/qp/rate_qp.hpp"
-#include "arms/robot/joint_controller.hpp"
+#include "arms/robot/arms_gains.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
 #include "support/allocation_counter.hpp"
@@ -112,7 +114,7 @@ TEST(AllocationFree, JointControllerAndPsmcFloat) { joint_controller_does_not_al
 
 // Per-arm inverse and forward kinematics.
 TEST(AllocationFree, LegArmKinematics) {
-  const arms::kinematics::LegArm<double> arm(arms::kinematics::arms_arm2<double>());
+  const arms::kinematics::LegArm<double> arm(arms::robot::arms_arm2<double>());
   std::mt19937_64 rng(arms::test::kSeed + 43);
   std::uniform_real_distribution<double> u(-0.4, 0.4);
   const Eigen::Vector3d current = Eigen::Vector3d::Zero();

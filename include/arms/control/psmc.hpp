@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! Proxy-based sliding mode control (PSMC), paper eq. (4), in the discrete
-//! closed form of control-spec.md "PSMC (paper eq. (4)), discrete form":
-//! one saturation per sample, no iteration, allocation-free, noexcept.
+//! Proxy-based sliding mode control (PSMC), paper eq. (4), in a discrete
+//! closed form (backward differences at Tc, docs/design.md): one saturation per sample, no iteration, allocation-free, noexcept.
 //!
 //! ## The law
 //! Continuous (eq. (4)): tau = M p'' - B alpha'' - K alpha' - L alpha,
 //! tau in sgn_F(-J beta'' - H beta' - beta), alpha' = theta - p, beta = p - theta_ref.
-//! Backward differences at Tc give, at sample k (control-spec.md):
+//! Backward differences at Tc give, at sample k:
 //! @code
 //!   G = M/Tc^2 + B/Tc + K + L Tc          Q = J/Tc^2 + H/Tc + 1
 //!   tau = G p - g                          (PID part, g from the state and theta)
@@ -20,7 +19,7 @@
 //! tau in sgn_F(sigma) <=> tau in sgn_F(tau* - tau) <=> tau = sat_F(tau*).
 //!
 //! ## How it is evaluated (same law, better rounding)
-//! The spec's `G p - g` forms two products of about G |angle| each and
+//! The textbook form `G p - g` forms two products of about G |angle| each and
 //! subtracts them (G ~ M/Tc^2, 4e5 Nm/rad for the ARMS joints): the torque's
 //! rounding would be eps G |angle| instead of eps G |angle difference|, and
 //! G |angle| overflows long before the torque does.
@@ -32,13 +31,13 @@
 //!        cm = M/(Tc^2 G), cb = B/(Tc G), ck = K/G, cl = L Tc/G  (all in [0, 1], sum 1)
 //!   beta_s = p_s - r = cs1 b1 + cs2 (b1 - b2),  cs1 = (J/Tc^2 + H/Tc)/Q, cs2 = (J/Tc^2)/Q
 //!   tau* = G ((r - p1) + beta_s - hn)
-//!   p = r + beta_s            if |tau*| <= F  (exactly the spec's p_s; no G round trip)
-//!   p = p1 + tau/G + hn       otherwise       (the spec's (tau + g)/G)
+//!   p = r + beta_s            if |tau*| <= F  (exactly p_s above; no G round trip)  
+//!   p = p1 + tau/G + hn       otherwise       ((tau + g)/G above)
 //! @endcode
-//! A1 = alpha/Tc is the running sum of (theta - p) in rad (the spec's a1 = Tc A1).
+//! A1 = alpha/Tc is the running sum of (theta - p) in rad (a1 = Tc A1 is alpha[k-1]).
 //! Consequence used by the tests: with beta[k-1] = beta[k-2] = 0 and no
 //! saturation, beta_s == 0 exactly, so p == r bit for bit and the controller is
-//! exactly the discrete PID with inertia feed-forward M r'' (spec) for any J, H.
+//! exactly the discrete PID with inertia feed-forward M r'' for any J, H.
 //!
 //! ## Guarantees
 //! * |tau| <= F at every sample, and tau is finite, whatever the inputs (NaN,
@@ -65,7 +64,7 @@
 //! |tau| <= F and the finite state still hold (overflow is caught), but such
 //! gains are of no use. With M = 0 or L = 0 the lower-order conditions apply.
 //!
-//! ## Bad input policy (not covered by the spec)
+//! ## Bad input policy (the paper is silent on it)
 //! * Non-finite reference, finite measurement: the last finite reference is
 //!   held (zero-order hold) and control continues; status kNonFiniteReference.
 //! * Non-finite measurement: nothing is known about the joint, so the previous
@@ -97,6 +96,8 @@
 //! @endcode
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -115,6 +116,7 @@ enum class PsmcConfigError : std::uint8_t {
   kPidCoefficientNotPositive,    ///< G = M/Tc^2 + B/Tc + K + L Tc <= 0 (M = B = K = L = 0, or underflow)
   kPidCoefficientInfinite,       ///< G overflows (e.g. M/Tc^2 for a tiny Tc)
   kSwitchingCoefficientInvalid,  ///< Q = J/Tc^2 + H/Tc + 1 is not finite and > 0 (with J, H >= 0 only overflow)
+  kNotConfigured,                ///< a default-constructed Psmc: no gains were given
 };
 
 //! A short English description of `error`, for logs and command-line tools.
@@ -131,6 +133,7 @@ enum class PsmcConfigError : std::uint8_t {
       return "G = M/Tc^2 + B/Tc + K + L Tc must be positive (at least one of M, B, K, L > 0)";
     case PsmcConfigError::kPidCoefficientInfinite: return "G = M/Tc^2 + B/Tc + K + L Tc overflows";
     case PsmcConfigError::kSwitchingCoefficientInvalid: return "Q = J/Tc^2 + H/Tc + 1 overflows";
+    case PsmcConfigError::kNotConfigured: return "not configured (default-constructed)";
   }
   return "unknown error";
 }
@@ -176,12 +179,12 @@ struct PsmcGains {
     return PsmcConfigError::kNone;
   }
 
-  //! G = M/Tc^2 + B/Tc + K + L Tc, Nm/rad (control-spec.md): tau = G p - g.
+  //! G = M/Tc^2 + B/Tc + K + L Tc, Nm/rad: tau = G p - g (file comment).
   [[nodiscard]] Scalar pid_coefficient(Scalar period) const noexcept {
     return M / period / period + B / period + K + L * period;
   }
 
-  //! Q = J/Tc^2 + H/Tc + 1, dimensionless (control-spec.md): sigma = Q (p_s - p).
+  //! Q = J/Tc^2 + H/Tc + 1, dimensionless: sigma = Q (p_s - p) (file comment).
   [[nodiscard]] Scalar switching_coefficient(Scalar period) const noexcept {
     return J / period / period + H / period + Scalar(1);
   }
@@ -194,14 +197,14 @@ struct PsmcGains {
   }
 };
 
-//! A starting point for the gains (control-spec.md "One tuning rule").
+//! A starting point for the gains (one tuning rule, docs/design.md).
 //! B = 3 M w, K = 3 M w^2, L = M w^3: the tracking error of a rigid joint of
 //! inertia M, M e''' + B e'' + K e' + L e = 0, then has a triple pole at -w.
 //! H = recovery_time, J = H^2/4: critically damped return after saturation.
 //! @param inertia       M, kg m^2 (the joint's inertia seen by the motor)
 //! @param bandwidth     w, rad/s, > 0
 //! @param recovery_time H, s. Must be many times Tc and larger than the PID's
-//!        time constant 1/w: the spec's check at w = 50 rad/s showed overshoot
+//!        time constant 1/w: a check at w = 50 rad/s showed overshoot
 //!        for H <= 1/w and none from H = 2.5/w. A value <= 0 selects the
 //!        default H = 3/w (20 % above that threshold; 60 ms at w = 50 rad/s,
 //!        240 Tc at Tc = 0.25 ms). NaN is passed through, so validate() reports it.
@@ -230,6 +233,16 @@ template <typename Scalar>
   g.H = h;
   g.F = torque_limit;
   return g;
+}
+
+//! `gains` with F = min(F, torque_max), Nm: the one place a joint's torque limit (Table I's
+//! "max. abs. torque", JointLimits::torque_max) is applied to PSMC's F, so that it holds even
+//! for gains whose F is +inf. A NaN F stays NaN (PsmcGains::validate() rejects it); a NaN
+//! torque_max leaves F as it is (JointLimits::validate() rejects it).
+template <typename Scalar>
+[[nodiscard]] constexpr PsmcGains<Scalar> limit_torque(PsmcGains<Scalar> gains, Scalar torque_max) noexcept {
+  if (torque_max < gains.F) gains.F = torque_max;
+  return gains;
 }
 
 //! What happened to one sample, worst first when several apply.
@@ -269,7 +282,7 @@ template <typename Scalar = double>
 class Psmc {
  public:
   //! An unconfigured controller: every step reports kInvalidConfiguration with tau = 0.
-  Psmc() noexcept : error_(PsmcConfigError::kNotANumber) {}
+  Psmc() noexcept : error_(PsmcConfigError::kNotConfigured) {}
 
   //! @param gains  eq. (4) gains (validated here; see config_error())
   //! @param period Tc, the control period, s (ARMS: 0.25 ms)
@@ -342,7 +355,7 @@ class Psmc {
   //! @param theta     measured angle theta[k], rad
   //! @param reference theta_ref[k], rad (held at the Tc rate by the caller)
   //! @return torque (Nm, |tau| <= F), proxy, sigma, saturation and status
-  //! @note control-spec.md "PSMC (paper eq. (4)), discrete form"; see the file comment.
+  //! @note The discrete form of eq. (4): see the file comment.
   [[nodiscard]] PsmcSample<Scalar> step(Scalar theta, Scalar reference) noexcept {
     using std::isfinite;
     if (error_ != PsmcConfigError::kNone) {
@@ -421,7 +434,7 @@ class Psmc {
   Scalar g_ = Scalar(1), q_ = Scalar(1);
   Scalar cm_ = Scalar(0), cb_ = Scalar(0), ck_ = Scalar(0), cl_ = Scalar(0);
   Scalar cs1_ = Scalar(0), cs2_ = Scalar(0), jt_ = Scalar(0), ht_ = Scalar(0);
-  // State after sample k-1 (control-spec.md names, except alpha_sum_ = a1 / Tc).
+  // State after sample k-1 (the file comment's names, except alpha_sum_ = a1 / Tc).
   Scalar p1_ = Scalar(0), p2_ = Scalar(0);  // proxy p[k-1], p[k-2], rad
   Scalar da1_ = Scalar(0);                  // alpha'[k-1] = theta[k-1] - p[k-1], rad
   Scalar alpha_sum_ = Scalar(0);            // A1 = alpha[k-1] / Tc = sum of (theta - p), rad

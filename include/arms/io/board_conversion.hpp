@@ -24,6 +24,8 @@
 //!    multiplication (x4 gives 4 * Pn212 counts).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -28,6 +28,8 @@
 //! std::atan2's.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <type_traits>
 

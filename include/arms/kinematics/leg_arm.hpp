@@ -29,6 +29,8 @@
 //! at its current value (`singular`).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -39,69 +41,11 @@
 #include <Eigen/Core>
 
 #include "arms/kinematics/arctan2.hpp"
+#include "arms/kinematics/arm_geometry.hpp"
 #include "arms/kinematics/ik_result.hpp"
 #include "arms/kinematics/planar_two_link.hpp"
 
 namespace arms::kinematics {
-
-//! Geometry and joint limits of an abduction + pitch + pitch arm (ARMS Arms 2 and 3).
-//! An aggregate: every number a user with the CAD model would change.
-template <typename Scalar = double>
-struct LegArmParameters {
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-
-  Vector3 mount_position = Vector3::Zero();     ///< a point of the abduction axis in the torso frame, m
-  Matrix3 mount_rotation = Matrix3::Identity();  ///< mount frame axes in the torso frame (x = abduction axis)
-  Scalar hip_offset = Scalar(0);   ///< signed offset of the pitch plane along the abducted y_M, m
-  Scalar thigh = Scalar(0.2);      ///< first pitch axis to second pitch axis, m (> 0)
-  Scalar shank = Scalar(0.2);      ///< second pitch axis to the foot, m (> 0)
-  std::array<Scalar, 3> axis_sign{{1, 1, 1}};    ///< +1 or -1: phi_j = axis_sign_j theta_j + zero_offset_j
-  std::array<Scalar, 3> zero_offset{{0, 0, 0}};  ///< rad
-  std::array<Scalar, 3> angle_min{{-1, -1, -1}};  ///< joint angle lower limits, rad (>= -pi)
-  std::array<Scalar, 3> angle_max{{1, 1, 1}};     ///< joint angle upper limits, rad (<= pi)
-
-  //! Checks every field; never throws or allocates.
-  [[nodiscard]] GeometryError validate() const noexcept {
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(mount_position[i])) return GeometryError::kNotFinite;
-    }
-    if (!std::isfinite(hip_offset) || !std::isfinite(thigh) || !std::isfinite(shank)) {
-      return GeometryError::kNotFinite;
-    }
-    if (!(thigh > Scalar(0)) || !(shank > Scalar(0))) return GeometryError::kLengthNotPositive;
-    return detail::check_mount_and_joints(*this);
-  }
-
-  //! The same parameters in another scalar type.
-  template <typename Other>
-  [[nodiscard]] LegArmParameters<Other> cast() const noexcept {
-    LegArmParameters<Other> out;
-    detail::cast_mount_and_joints<Other>(*this, out);
-    out.hip_offset = static_cast<Other>(hip_offset);
-    out.thigh = static_cast<Other>(thigh);
-    out.shank = static_cast<Other>(shank);
-    return out;
-  }
-};
-
-//! The mirror image of `arm` in the torso's x-z plane (y -> -y): Arm 3 from Arm 2.
-//! @note Mirrored joint 1 angles are negated (theta31 = -theta21 gives the
-//!       mirrored foot; Table I: theta21 in [-90, 30] deg, theta31 in [-30, 90] deg),
-//!       joints 2 and 3 are equal. FK(mirrored, (-q1, q2, q3)) = diag(1, -1, 1) FK(arm, q),
-//!       bit for bit (every product only changes sign).
-template <typename Scalar>
-[[nodiscard]] LegArmParameters<Scalar> mirrored(const LegArmParameters<Scalar>& arm) noexcept {
-  LegArmParameters<Scalar> out = arm;
-  const Eigen::Matrix<Scalar, 3, 1> m(Scalar(1), Scalar(-1), Scalar(1));
-  out.mount_position = m.cwiseProduct(arm.mount_position);
-  out.mount_rotation = m.asDiagonal() * arm.mount_rotation * m.asDiagonal();
-  out.hip_offset = -arm.hip_offset;
-  out.zero_offset[0] = -arm.zero_offset[0];
-  out.angle_min[0] = -arm.angle_max[0];
-  out.angle_max[0] = -arm.angle_min[0];
-  return out;
-}
 
 //! Closed-form kinematics of an abduction + pitch + pitch arm. Stateless apart from its parameters.
 template <typename Scalar = double>

@@ -23,6 +23,8 @@
 //! the target at the shoulder itself: the current direction is kept.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -33,44 +35,10 @@
 #include <Eigen/Geometry>
 
 #include "arms/kinematics/arctan2.hpp"
+#include "arms/kinematics/arm_geometry.hpp"
 #include "arms/kinematics/ik_result.hpp"
 
 namespace arms::kinematics {
-
-//! Geometry and joint limits of a yaw + pitch arm (ARMS Arm 4). An aggregate.
-template <typename Scalar = double>
-struct PanTiltArmParameters {
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-
-  Vector3 mount_position = Vector3::Zero();     ///< a point of the yaw axis, torso frame, m
-  Matrix3 mount_rotation = Matrix3::Identity();  ///< mount frame axes in the torso frame (z = yaw axis)
-  Scalar shoulder_offset = Scalar(0);  ///< mount origin to the pitch axis along z_M, m (any sign)
-  Scalar link_length = Scalar(0.25);   ///< pitch axis to the end-effector point, m (> 0)
-  std::array<Scalar, 2> axis_sign{{1, 1}};    ///< +1 or -1: phi_j = axis_sign_j theta_j + zero_offset_j
-  std::array<Scalar, 2> zero_offset{{0, 0}};  ///< rad
-  std::array<Scalar, 2> angle_min{{-1, -1}};  ///< rad (>= -pi)
-  std::array<Scalar, 2> angle_max{{1, 1}};    ///< rad (<= pi)
-
-  //! Checks every field; never throws or allocates.
-  [[nodiscard]] GeometryError validate() const noexcept {
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(mount_position[i])) return GeometryError::kNotFinite;
-    }
-    if (!std::isfinite(shoulder_offset) || !std::isfinite(link_length)) return GeometryError::kNotFinite;
-    if (!(link_length > Scalar(0))) return GeometryError::kLengthNotPositive;
-    return detail::check_mount_and_joints(*this);
-  }
-
-  template <typename Other>
-  [[nodiscard]] PanTiltArmParameters<Other> cast() const noexcept {
-    PanTiltArmParameters<Other> out;
-    detail::cast_mount_and_joints<Other>(*this, out);
-    out.shoulder_offset = static_cast<Other>(shoulder_offset);
-    out.link_length = static_cast<Other>(link_length);
-    return out;
-  }
-};
 
 //! Closed-form kinematics of a yaw + pitch arm.
 template <typename Scalar = double>

@@ -18,6 +18,8 @@
 //! point is scaled radially onto it: the nearest point of the annulus.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <limits>
 

@@ -29,6 +29,8 @@
 //! of sin psi, `singular`, heading_error reports the rest.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -39,6 +41,7 @@
 #include <Eigen/Core>
 
 #include "arms/kinematics/arctan2.hpp"
+#include "arms/kinematics/arm_geometry.hpp"
 #include "arms/kinematics/ik_result.hpp"
 #include "arms/kinematics/planar_two_link.hpp"
 
@@ -49,50 +52,6 @@ template <typename Scalar = double>
 struct WheelTarget {
   Eigen::Matrix<Scalar, 3, 1> position = Eigen::Matrix<Scalar, 3, 1>::Zero();  ///< wheel centre, torso frame, m
   Scalar heading = Scalar(0);  ///< rolling direction's angle in the mount x-y plane from x_M towards y_M, rad
-};
-
-//! Geometry and joint limits of Arm 1. An aggregate: every number a user with the CAD model would change.
-template <typename Scalar = double>
-struct WheelArmParameters {
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-
-  Vector3 mount_position = Vector3::Zero();     ///< a point of the first pitch axis, torso frame, m
-  Matrix3 mount_rotation = Matrix3::Identity();  ///< mount frame axes in the torso frame (y = pitch axes)
-  Scalar lateral_offset = Scalar(0);  ///< offset of the arm's plane from the mount origin along y_M, m
-  Scalar thigh = Scalar(0.2);         ///< first to second pitch axis, m (> 0)
-  Scalar shank = Scalar(0.2);         ///< second pitch axis to the wheel centre along the steering axis, m (> 0)
-  Scalar wheel_radius = Scalar(0.05);  ///< m (> 0): the contact point is a radius below the centre
-  std::array<Scalar, 3> axis_sign{{1, 1, 1}};    ///< +1 or -1: phi_j = axis_sign_j theta_j + zero_offset_j
-  std::array<Scalar, 3> zero_offset{{0, 0, 0}};  ///< rad
-  std::array<Scalar, 3> angle_min{{-1, -1, -1}};  ///< rad (>= -pi)
-  std::array<Scalar, 3> angle_max{{1, 1, 1}};     ///< rad (<= pi)
-
-  //! Checks every field; never throws or allocates.
-  [[nodiscard]] GeometryError validate() const noexcept {
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(mount_position[i])) return GeometryError::kNotFinite;
-    }
-    if (!std::isfinite(lateral_offset) || !std::isfinite(thigh) || !std::isfinite(shank) ||
-        !std::isfinite(wheel_radius)) {
-      return GeometryError::kNotFinite;
-    }
-    if (!(thigh > Scalar(0)) || !(shank > Scalar(0)) || !(wheel_radius > Scalar(0))) {
-      return GeometryError::kLengthNotPositive;
-    }
-    return detail::check_mount_and_joints(*this);
-  }
-
-  template <typename Other>
-  [[nodiscard]] WheelArmParameters<Other> cast() const noexcept {
-    WheelArmParameters<Other> out;
-    detail::cast_mount_and_joints<Other>(*this, out);
-    out.lateral_offset = static_cast<Other>(lateral_offset);
-    out.thigh = static_cast<Other>(thigh);
-    out.shank = static_cast<Other>(shank);
-    out.wheel_radius = static_cast<Other>(wheel_radius);
-    return out;
-  }
 };
 
 //! Closed-form kinematics of Arm 1.

@@ -57,6 +57,8 @@
 //! Arm 1's shank are carried between calls instead of recomputed (results equal to rounding).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -66,8 +68,8 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "arms/kinematics/arms_geometry.hpp"
 #include "arms/kinematics/arctan2.hpp"
+#include "arms/kinematics/arm_geometry.hpp"
 #include "arms/kinematics/ik_result.hpp"
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
@@ -123,35 +125,6 @@ struct EndEffectorTarget {
   Vector3 position = Vector3::Zero();  ///< end-effector point, m
   Vector3 pointing = Vector3::UnitX();  ///< pointing direction (any length > 0)
 };
-
-//! The four arms' parameters (torso frame). arms_whole_body() gives the ARMS defaults.
-template <typename Scalar = double>
-struct WholeBodyParameters {
-  WheelArmParameters<Scalar> arm1{};
-  LegArmParameters<Scalar> arm2{};
-  LegArmParameters<Scalar> arm3{};
-  PanTiltArmParameters<Scalar> arm4{};
-
-  //! The first error of the four arms' validate(), kNone if all are valid.
-  [[nodiscard]] GeometryError validate() const noexcept {
-    if (const GeometryError e = arm1.validate(); e != GeometryError::kNone) return e;
-    if (const GeometryError e = arm2.validate(); e != GeometryError::kNone) return e;
-    if (const GeometryError e = arm3.validate(); e != GeometryError::kNone) return e;
-    return arm4.validate();
-  }
-
-  template <typename Other>
-  [[nodiscard]] WholeBodyParameters<Other> cast() const noexcept {
-    return {arm1.template cast<Other>(), arm2.template cast<Other>(), arm3.template cast<Other>(),
-            arm4.template cast<Other>()};
-  }
-};
-
-//! The ARMS defaults (arms_arm1()..arms_arm4()).
-template <typename Scalar = double>
-[[nodiscard]] WholeBodyParameters<Scalar> arms_whole_body() noexcept {
-  return {arms_arm1<Scalar>(), arms_arm2<Scalar>(), arms_arm3<Scalar>(), arms_arm4<Scalar>()};
-}
 
 //! Why WholeBodySettings were rejected.
 enum class WholeBodySettingsError : std::uint8_t {
@@ -263,7 +236,7 @@ class WholeBody {
     Vector3 pointing;  ///< unit
   };
 
-  WholeBody() : WholeBody(arms_whole_body<Scalar>()) {}
+  WholeBody() : WholeBody(Parameters{}) {}  ///< generic default arms; robot::arms_whole_body() has the ARMS ones
   //! @param parameters and @param settings must validate() to kNone (not checked here)
   explicit WholeBody(const Parameters& parameters, const Settings& settings = Settings{}) noexcept
       : p_(parameters), s_(settings), arm1_(p_.arm1), arm2_(p_.arm2), arm3_(p_.arm3), arm4_(p_.arm4) {}

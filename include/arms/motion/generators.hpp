@@ -31,6 +31,8 @@
 //! code, run before the experiment, and report errors by status.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -40,10 +42,10 @@
 
 #include <Eigen/Core>
 
-#include "arms/kinematics/arms_geometry.hpp"
 #include "arms/kinematics/ik_result.hpp"
 #include "arms/kinematics/whole_body.hpp"
 #include "arms/motion/scenario.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "arms/robot/robot_command.hpp"
 #include "arms/robot/tricycle.hpp"
@@ -52,7 +54,7 @@ namespace arms::motion {
 
 //! The robot the generators plan for.
 struct RobotModel {
-  kinematics::WholeBodyParameters<double> body = kinematics::arms_whole_body<double>();  ///< the four arms
+  kinematics::WholeBodyParameters<double> body = robot::arms_whole_body<double>();  ///< the four arms
   //! x_B of the passive wheels' axle midpoint (the tricycle's frame A), m. ASSUMED -0.15 m (tricycle.hpp).
   double passive_axle_x = -0.15;
   //! Tricycle geometry; contact_x and contact_y are recomputed from the posture (wheel contact - A), and

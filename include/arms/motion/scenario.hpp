@@ -68,6 +68,8 @@
 //! keyframes and arithmetic stay in double, the command is cast).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -85,8 +87,8 @@
 
 #include <Eigen/Core>
 
-#include "arms/kinematics/arms_geometry.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/robot_command.hpp"
 
 namespace arms::motion {
@@ -441,10 +443,10 @@ enum class ConcatError : std::uint8_t {
 struct SamplerOptions {
   double initial_wheel_angle = 0.0;  ///< theta_w^cmd at the first keyframe, rad
   //! Project a4 radially onto Arm 4's reachable sphere (file comment). The centre and radius default to
-  //! the ARMS Arm 4 (kinematics::arms_arm4()): its pitch-axis point and link length.
+  //! the ARMS Arm 4 (robot::arms_arm4()): its pitch-axis point and link length.
   bool project_arm4 = true;
-  Eigen::Vector3d arm4_centre = kinematics::PanTiltArm<double>(kinematics::arms_arm4<double>()).shoulder();  ///< m, torso frame
-  double arm4_radius = kinematics::arms_arm4<double>().link_length;  ///< m (> 0)
+  Eigen::Vector3d arm4_centre = kinematics::PanTiltArm<double>(robot::arms_arm4<double>()).shoulder();  ///< m, torso frame
+  double arm4_radius = robot::arms_arm4<double>().link_length;  ///< m (> 0)
 
   //! The sphere of an Arm 4 with parameters `arm4`.
   void set_arm4(const kinematics::PanTiltArmParameters<double>& arm4) noexcept {

@@ -48,6 +48,8 @@
 //!  * feasible whenever p lies in [Vl, Vh] (then every I(v) met is nonempty).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -15,7 +15,13 @@
 //!  * at 14.97 rad/s that is a 75 ms, 0.56 rad stop: fast for a robot this size.
 //! The inertias are assumptions, not CAD values: override the limits with
 //! measured ones (`auto limits = arms_joint("theta32")->limits; limits.acceleration_max = ...;`).
+//!
+//! Ground floor: this header includes nothing above trajectory/joint_limits.hpp, so the
+//! kinematics defaults, the gains and the robot parameters can all build on it. The PSMC gain
+//! policy built on these rows is robot/arms_gains.hpp.
 #pragma once
+
+#include "arms/config.hpp"
 
 #include <array>
 #include <cstddef>
@@ -23,7 +29,6 @@
 #include <limits>
 #include <string_view>
 
-#include "arms/control/psmc.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
 namespace arms::robot {
@@ -42,9 +47,6 @@ inline constexpr std::size_t kJointCount = 12;  ///< motors of ARMS
 //! The acceleration limit this library assumes for every ARMS motor, rad/s^2 (see the file comment).
 inline constexpr double kAssumedAccelerationLimit = 200.0;
 
-//! The PSMC bandwidth w of the ARMS default gains, rad/s (see arms_default_gains()).
-inline constexpr double kDefaultBandwidth = 50.0;
-
 //! One row of Table I.
 struct JointSpec {
   std::string_view name;       ///< "theta11" ... "theta42", "theta_w"
@@ -57,26 +59,27 @@ namespace detail {
 inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kA = kAssumedAccelerationLimit;
-// Assumed effective inertias: 0.05 kg m^2 behind the 20.8 Nm joints, 0.025 behind the 10.6 Nm ones.
 constexpr JointSpec spec(std::string_view name, double min_deg, double max_deg, double vmax, double tmax,
-                         std::string_view motor) {
-  return {name, {min_deg * kDeg, max_deg * kDeg, -vmax, vmax, -kA, kA, tmax}, motor, tmax > 15.0 ? 0.05 : 0.025};
+                         std::string_view motor, double inertia) {
+  return {name, {min_deg * kDeg, max_deg * kDeg, -vmax, vmax, -kA, kA, tmax}, motor, inertia};
 }
 }  // namespace detail
 
-//! Table I of the paper (angles converted to rad), plus the assumed acceleration limits.
+//! Table I of the paper (angles converted to rad), plus the assumed acceleration limits and the
+//! assumed effective inertias (last column, kg m^2; see the file comment).
 inline constexpr std::array<JointSpec, kJointCount> kArmsJoints = {{
-    detail::spec("theta11", -110, 110, 14.97, 20.8, "SGM7A-01A6AHC01"),
-    detail::spec("theta12", -110, 95, 14.97, 20.8, "SGM7A-01A6AHC01"),
-    detail::spec("theta13", -180, 180, 14.97, 20.8, "SGM7A-01A6AHC01"),
-    detail::spec("theta21", -90, 30, 14.97, 20.8, "SGM7A-01A6AHC01"),
-    detail::spec("theta22", -110, 110, 14.97, 10.6, "SGM7A-A5A6AHC01"),
-    detail::spec("theta23", -120, 120, 14.97, 10.6, "SGM7A-A5A6AHC01"),
-    detail::spec("theta31", -30, 90, 14.97, 20.8, "SGM7A-01A6AHC01"),
-    detail::spec("theta32", -110, 110, 14.97, 10.6, "SGM7A-A5A6AHC01"),
-    detail::spec("theta33", -120, 120, 14.97, 10.6, "SGM7A-A5A6AHC01"),
-    detail::spec("theta41", -180, 180, 14.97, 10.6, "SGM7A-A5A6AHC01"),
-    detail::spec("theta42", -115, 115, 14.97, 10.6, "SGM7A-A5A6AHC01"),
+    //           name    min deg  max deg  vmax   torque  motor              inertia (assumed)
+    detail::spec("theta11", -110, 110, 14.97, 20.8, "SGM7A-01A6AHC01", 0.05),
+    detail::spec("theta12", -110, 95, 14.97, 20.8, "SGM7A-01A6AHC01", 0.05),
+    detail::spec("theta13", -180, 180, 14.97, 20.8, "SGM7A-01A6AHC01", 0.05),
+    detail::spec("theta21", -90, 30, 14.97, 20.8, "SGM7A-01A6AHC01", 0.05),
+    detail::spec("theta22", -110, 110, 14.97, 10.6, "SGM7A-A5A6AHC01", 0.025),
+    detail::spec("theta23", -120, 120, 14.97, 10.6, "SGM7A-A5A6AHC01", 0.025),
+    detail::spec("theta31", -30, 90, 14.97, 20.8, "SGM7A-01A6AHC01", 0.05),
+    detail::spec("theta32", -110, 110, 14.97, 10.6, "SGM7A-A5A6AHC01", 0.025),
+    detail::spec("theta33", -120, 120, 14.97, 10.6, "SGM7A-A5A6AHC01", 0.025),
+    detail::spec("theta41", -180, 180, 14.97, 10.6, "SGM7A-A5A6AHC01", 0.025),
+    detail::spec("theta42", -115, 115, 14.97, 10.6, "SGM7A-A5A6AHC01", 0.025),
     JointSpec{"theta_w", {-detail::kInf, detail::kInf, -62.83, 62.83, -detail::kA, detail::kA, 20.1},
               "SGM7A-04A6AH101", 0.05},
 }};
@@ -94,18 +97,6 @@ inline constexpr std::array<JointSpec, kJointCount> kArmsJoints = {{
     if (spec.name == name) return &spec;
   }
   return nullptr;
-}
-
-//! Default PSMC gains of one ARMS motor: tune_psmc() with M = the assumed
-//! inertia, w = kDefaultBandwidth = 50 rad/s (a 20 ms time constant, 80 Tc
-//! at Tc = 0.25 ms), H = 3/w = 60 ms (the spec saw overshoot after
-//! saturation for H <= 1/w and none from 2.5/w at this w; 3/w leaves a
-//! margin) and J = H^2/4 (critically damped return), F = Table I's torque.
-//! B = 3 M w, K = 3 M w^2, L = M w^3.
-template <typename Scalar = double>
-[[nodiscard]] constexpr PsmcGains<Scalar> arms_default_gains(const JointSpec& spec) noexcept {
-  return tune_psmc(static_cast<Scalar>(spec.inertia), static_cast<Scalar>(kDefaultBandwidth), Scalar(0),
-                   static_cast<Scalar>(spec.limits.torque_max));
 }
 
 }  // namespace arms::robot

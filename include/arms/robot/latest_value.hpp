@@ -15,6 +15,8 @@
 //! T must be trivially copyable.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <atomic>
 #include <cstdint>
 #include <type_traits>

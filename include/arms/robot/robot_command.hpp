@@ -6,6 +6,8 @@
 //! a generator and the controller agree on units and frames.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 
 #include <Eigen/Core>

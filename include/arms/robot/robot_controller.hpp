@@ -13,7 +13,7 @@
 //!     robot.update(motion_generator.sample(t));  // IK + trajectory modification of 12 motors
 //!     for (int i = 0; i < 2; ++i) {              // every Tc = 0.25 ms
 //!       robot.control(read_encoders(), out);     // PSMC of 12 motors
-//!       write_torques(out.torque);               // |tau_j| <= F_j; out.faults for the log
+//!       write_torques(out.tau);                  // |tau_j| <= F_j; out.faults for the log
 //!     }
 //!   }
 //! @endcode
@@ -21,6 +21,11 @@
 //! (encoders, missed periods); the bits are robot::fault's.
 #pragma once
 
+#include "arms/config.hpp"
+
+#include <array>
+
+#include "arms/robot/reference_frame.hpp"
 #include "arms/robot/robot_command.hpp"
 #include "arms/robot/robot_parameters.hpp"
 #include "arms/robot/robot_servo.hpp"

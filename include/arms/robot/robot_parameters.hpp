@@ -1,16 +1,32 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! The ARMS robot as data (issue 5, section 1): the 12 motors (Table I
-//! limits, PSMC gains, the two rates), the kinematics of the four arms and the
-//! fault-handling thresholds, in one aggregate a user overrides field by field;
-//! plus the per-motor fault bits the robot controller reports.
+//! The ARMS robot as data: the 12 motors (Table I limits, trajectory mode
+//! and weights, PSMC gains), the two rates and the hold (once, for the
+//! robot), the geometry of the four arms and the fault-handling thresholds,
+//! in one aggregate a user overrides field by field.
 //!
 //! Motor order is robot::Joint's (Table I): theta11 theta12 theta13 | theta21
 //! theta22 theta23 | theta31 theta32 theta33 | theta41 theta42 | theta_w. The
 //! arms' kinematic joints map one to one: Arm 1's q = (theta11, theta12,
 //! theta13), Arm 2's (theta21..23), Arm 3's (theta31..33), Arm 4's (theta41,
 //! theta42); the wheel has no kinematics (its angle command is passed through).
+//!
+//! ## One owner per fact
+//! * T, the decimation N and the hold are the robot's (period, decimation,
+//!   hold): every motor runs at the same two rates.
+//! * A motor's angle limits are the IK's joint range too: ik_geometry() is
+//!   `kinematics` with every arm joint's range cut to the motor's limits. An
+//!   arm's own range in `kinematics` narrows the IK further on purpose;
+//!   arms_robot() leaves it at the full circle [-pi, pi] ("the motor's").
+//!   Narrowing a motor's limit is then one edit. A bound set inside (-pi, pi)
+//!   but outside the motor's limits is refused (kKinematicsLimitsWider): the
+//!   IK would answer angles the trajectory stops short of.
+//!
+//! Includes no solver: the servo (robot_servo.hpp) holds these parameters
+//! without the kinematics or the trajectory modification.
 #pragma once
+
+#include "arms/config.hpp"
 
 #include <array>
 #include <cmath>
@@ -18,9 +34,14 @@
 #include <cstdint>
 #include <limits>
 
-#include "arms/kinematics/whole_body.hpp"
+#include "arms/control/joint_config.hpp"
+#include "arms/control/psmc.hpp"
+#include "arms/control/reference_hold.hpp"
+#include "arms/kinematics/arm_geometry.hpp"
+#include "arms/robot/arms_gains.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
-#include "arms/robot/joint_controller.hpp"
+#include "arms/trajectory/joint_limits.hpp"
 
 namespace arms::robot {
 
@@ -60,19 +81,74 @@ struct StaleCheck {
   int lost_samples = 400;
 };
 
+//! One motor of the robot: what differs between motors (the rates and the hold are the robot's).
+template <typename Scalar = double>
+struct MotorConfig {
+  JointLimits<Scalar> limits{};                  ///< rad, rad/s, rad/s^2, Nm (also the IK's joint range)
+  TrajectoryMode mode = TrajectoryMode::kPaper;  ///< the trajectory modification (TrajectorySettings::mode)
+  Scalar w1 = Scalar(1);                         ///< QP weight of (e1 - e0)^2, > 0 (TrajectorySettings::w1)
+  Scalar w2 = Scalar(1);                         ///< QP weight of (e2 - e1)^2, > 0 (TrajectorySettings::w2)
+  PsmcGains<Scalar> gains{};  ///< eq. (4); the torque is limited to min(gains.F, limits.torque_max), Nm
+};
+
 //! Everything the ARMS robot controller needs. arms_robot() gives the ARMS defaults.
 template <typename Scalar = double>
 struct RobotParameters {
-  //! Per motor: limits (rad, rad/s, rad/s^2, Nm), trajectory settings (T, w1, w2, mode),
-  //! PSMC gains, decimation N = T / Tc and the hold. All motors must share T, N and the hold.
-  std::array<JointControllerConfig<Scalar>, kJointCount> joints{};
-  kinematics::WholeBodyParameters<Scalar> kinematics{};  ///< the four arms (torso frame)
+  std::array<MotorConfig<Scalar>, kJointCount> joints{};  ///< per motor, robot::Joint order
+  Scalar period = Scalar(0.0005);               ///< T, the trajectory period, s (ARMS: 0.5 ms)
+  int decimation = 2;                           ///< N = T / Tc, controller samples per trajectory period (ARMS: 2)
+  ReferenceHold hold = ReferenceHold::kLinear;  ///< how the servo holds the T-rate reference (reference_hold.hpp)
+  //! The four arms' geometry (torso frame). Their joint ranges only narrow the motors' limits
+  //! (see the file comment and ik_geometry()).
+  kinematics::WholeBodyParameters<Scalar> kinematics{};
   EncoderCheck<Scalar> encoder{};
   StaleCheck stale{};
 
-  [[nodiscard]] Scalar trajectory_period() const noexcept { return joints[0].trajectory.period; }  ///< T, s
-  [[nodiscard]] Scalar controller_period() const noexcept { return joints[0].controller_period(); }  ///< Tc, s
-  [[nodiscard]] int decimation() const noexcept { return joints[0].decimation; }  ///< N = T / Tc
+  [[nodiscard]] Scalar trajectory_period() const noexcept { return period; }  ///< T, s
+  //! Tc = T / N, s.
+  [[nodiscard]] Scalar controller_period() const noexcept {
+    return period / static_cast<Scalar>(decimation > 0 ? decimation : 1);
+  }
+
+  //! Motor j's trajectory settings: the robot's T with the motor's mode and weights.
+  [[nodiscard]] TrajectorySettings<Scalar> trajectory_settings(std::size_t j) const noexcept {
+    TrajectorySettings<Scalar> t;
+    t.period = period;
+    t.w1 = joints[j].w1;
+    t.w2 = joints[j].w2;
+    t.mode = joints[j].mode;
+    return t;
+  }
+
+  //! Motor j as a single joint (control/joint_controller.hpp): the same limits, settings,
+  //! gains, decimation and hold. validate() checks every motor through it.
+  [[nodiscard]] JointControllerConfig<Scalar> joint_config(std::size_t j) const noexcept {
+    JointControllerConfig<Scalar> c;
+    c.limits = joints[j].limits;
+    c.trajectory = trajectory_settings(j);
+    c.gains = joints[j].gains;
+    c.decimation = decimation;
+    c.hold = hold;
+    return c;
+  }
+
+  //! The geometry the IK runs with: `kinematics` with every arm joint's range cut to
+  //! [max(range_min, angle_min), min(range_max, angle_max)] of its motor.
+  [[nodiscard]] kinematics::WholeBodyParameters<Scalar> ik_geometry() const noexcept {
+    kinematics::WholeBodyParameters<Scalar> g = kinematics;
+    const auto cut = [this](auto& arm, std::size_t first) {
+      for (std::size_t i = 0; i < arm.angle_min.size(); ++i) {
+        const JointLimits<Scalar>& l = joints[first + i].limits;
+        arm.angle_min[i] = std::fmax(arm.angle_min[i], l.angle_min);
+        arm.angle_max[i] = std::fmin(arm.angle_max[i], l.angle_max);
+      }
+    };
+    cut(g.arm1, kArmSlices[0].first);
+    cut(g.arm2, kArmSlices[1].first);
+    cut(g.arm3, kArmSlices[2].first);
+    cut(g.arm4, kArmSlices[3].first);
+    return g;
+  }
 
   //! The resolution range of motor `j` if it is a continuous joint (infinite angle limits: the
   //! wheel), rad: the largest |angle| at which T^2 min(|amin|, amax) is still 16 ulps, the rule
@@ -83,46 +159,58 @@ struct RobotParameters {
   [[nodiscard]] Scalar continuous_range(std::size_t j) const noexcept {
     const JointLimits<Scalar>& l = joints[j].limits;
     if (std::isfinite(l.angle_min) && std::isfinite(l.angle_max)) return std::numeric_limits<Scalar>::infinity();
-    const Scalar t = joints[j].trajectory.period;
     const Scalar a = std::fmin(-l.acceleration_min, l.acceleration_max);
-    return t * t * a / (Scalar(16) * std::numeric_limits<Scalar>::epsilon());
+    return period * period * a / (Scalar(16) * std::numeric_limits<Scalar>::epsilon());
   }
 };
 
+//! An arm's joint range that leaves the motor's limits alone: the full circle [-pi, pi].
+template <typename Scalar, std::size_t N>
+inline void full_circle(std::array<Scalar, N>& angle_min, std::array<Scalar, N>& angle_max) noexcept {
+  angle_min.fill(-kinematics::detail::kPi<Scalar>);
+  angle_max.fill(kinematics::detail::kPi<Scalar>);
+}
+
 //! The ARMS robot: Table I, the assumed accelerations and inertias (arms_joints.hpp), the ARMS
-//! default PSMC gains, T = 0.5 ms, N = 2 (Tc = 0.25 ms, the paper's 2 kHz / 4 kHz), the linear
-//! hold, and the assumed geometry of arms_geometry.hpp.
+//! default PSMC gains (arms_gains.hpp), T = 0.5 ms, N = 2 (Tc = 0.25 ms, the paper's 2 kHz /
+//! 4 kHz), the linear hold, and the assumed geometry of arms_geometry.hpp with the joint ranges
+//! left to the motors (full circle; the IK then uses Table I's limits, see ik_geometry()).
 //! The trajectory mode is TrajectoryMode::kNoOvershoot, not the paper's kPaper: the robot's
 //! fault reactions (hold the last valid command, go to the nearest reachable point) and an
 //! IK branch change are step commands, and the paper's step 1 overshoots a step and rings at
-//! +-amax for about 2 s (README, "Where the paper is silent"); kNoOvershoot lands a step
-//! without overshoot and passes the motion generator's smooth commands like kPaper does.
-//! Set joints[j].trajectory.mode = TrajectoryMode::kPaper for the paper's behaviour.
+//! +-amax for about 2 s (docs/design.md); kNoOvershoot lands a step without overshoot and
+//! passes the motion generator's smooth commands like kPaper does.
+//! Set joints[j].mode = TrajectoryMode::kPaper for the paper's behaviour.
 template <typename Scalar = double>
 [[nodiscard]] RobotParameters<Scalar> arms_robot() noexcept {
   RobotParameters<Scalar> p;
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    JointControllerConfig<Scalar>& c = p.joints[j];
+    MotorConfig<Scalar>& c = p.joints[j];
     c.limits = kArmsJoints[j].limits.template cast<Scalar>();
-    c.trajectory.period = Scalar(0.0005);
-    c.trajectory.mode = TrajectoryMode::kNoOvershoot;
+    c.mode = TrajectoryMode::kNoOvershoot;
     c.gains = arms_default_gains<Scalar>(kArmsJoints[j]);
-    c.decimation = 2;
-    c.hold = ReferenceHold::kLinear;
   }
-  p.kinematics = kinematics::arms_whole_body<Scalar>();
+  p.period = Scalar(0.0005);
+  p.decimation = 2;
+  p.hold = ReferenceHold::kLinear;
+  p.kinematics = arms_whole_body<Scalar>();
+  full_circle(p.kinematics.arm1.angle_min, p.kinematics.arm1.angle_max);
+  full_circle(p.kinematics.arm2.angle_min, p.kinematics.arm2.angle_max);
+  full_circle(p.kinematics.arm3.angle_min, p.kinematics.arm3.angle_max);
+  full_circle(p.kinematics.arm4.angle_min, p.kinematics.arm4.angle_max);
   return p;
 }
 
 //! Why RobotParameters were rejected. `kNone` means valid; RobotConfigResult says which motor or arm.
 enum class RobotConfigError : std::uint8_t {
   kNone = 0,
-  kJointInvalid,          ///< a motor's JointControllerConfig: see RobotConfigResult::joint_error
-  kRatesDiffer,           ///< the motors do not share T, the decimation and the hold
-  kKinematicsInvalid,     ///< an arm's geometry: see RobotConfigResult::geometry_error
-  kEncoderCheckInvalid,   ///< range_margin < 0 or NaN, jump_factor <= 1 or NaN, hold_samples or recovery_samples outside [0|1, 10^6]
-  kStaleCheckInvalid,     ///< lost_samples <= decimation or > 10^9
-  kKinematicsLimitsWider,  ///< an arm's IK range of a joint is wider than the motor's angle limits (index: the motor)
+  kNotConfigured,          ///< a default-constructed RobotTrajectory / RobotServo / RobotController
+  kDecimationInvalid,      ///< decimation < 1
+  kJointInvalid,           ///< a motor's limits, settings or gains: see RobotConfigResult::joint_error
+  kKinematicsInvalid,      ///< an arm's geometry (as cut by ik_geometry()): see RobotConfigResult::geometry_error
+  kEncoderCheckInvalid,    ///< range_margin < 0 or NaN, jump_factor <= 1 or NaN, hold_samples or recovery_samples outside [0|1, 10^6]
+  kStaleCheckInvalid,      ///< lost_samples <= decimation or > 10^9
+  kKinematicsLimitsWider,  ///< an arm's joint range, set inside (-pi, pi), is wider than the motor's angle limits (index: the motor)
   kStartNotFinite,         ///< a start (measured) angle is NaN/inf (index: the motor); RobotTrajectory/RobotServo only
 };
 
@@ -130,8 +218,9 @@ enum class RobotConfigError : std::uint8_t {
 [[nodiscard]] constexpr const char* to_string(RobotConfigError error) noexcept {
   switch (error) {
     case RobotConfigError::kNone: return "valid";
+    case RobotConfigError::kNotConfigured: return "not configured (default-constructed)";
+    case RobotConfigError::kDecimationInvalid: return "the decimation (controller samples per trajectory period) must be >= 1";
     case RobotConfigError::kJointInvalid: return "a motor's limits, trajectory settings or gains are invalid";
-    case RobotConfigError::kRatesDiffer: return "all motors must share the trajectory period, decimation and hold";
     case RobotConfigError::kKinematicsInvalid: return "an arm's geometry is invalid";
     case RobotConfigError::kEncoderCheckInvalid:
       return "encoder check: range_margin >= 0, jump_factor > 1, 0 <= hold_samples <= 1e6, 1 <= recovery_samples <= 1e6";
@@ -147,7 +236,7 @@ enum class RobotConfigError : std::uint8_t {
 //! The outcome of validating RobotParameters.
 struct RobotConfigResult {
   RobotConfigError error = RobotConfigError::kNone;
-  std::size_t index = 0;  ///< the motor (kJointInvalid, kRatesDiffer, kKinematicsLimitsWider, kStartNotFinite)
+  std::size_t index = 0;  ///< the motor (kJointInvalid, kKinematicsLimitsWider, kStartNotFinite)
                           ///< or the arm 0..3 (kKinematicsInvalid)
   JointConfigError joint_error = JointConfigError::kNone;     ///< kJointInvalid: which part
   ConfigError trajectory_error = ConfigError::kNone;          ///< kJointInvalid + kTrajectoryInvalid
@@ -157,42 +246,51 @@ struct RobotConfigResult {
   [[nodiscard]] bool ok() const noexcept { return error == RobotConfigError::kNone; }
 };
 
-//! Checks every field of `p`. Never throws or allocates.
+namespace detail {
+//! The first invalid arm of `g` into `r` (kKinematicsInvalid); true if there is one.
 template <typename Scalar>
-[[nodiscard]] RobotConfigResult validate(const RobotParameters<Scalar>& p) noexcept {
-  RobotConfigResult r;
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    const JointControllerConfig<Scalar>& c = p.joints[j];
-    const JointController<Scalar> probe(c, Scalar(0));  // validates limits, settings, gains, Tc, N
-    if (probe.config_error() != JointConfigError::kNone) {
-      r.error = RobotConfigError::kJointInvalid;
-      r.index = j;
-      r.joint_error = probe.config_error();
-      r.trajectory_error = probe.trajectory_error();
-      r.controller_error = probe.controller_error();
-      return r;
-    }
-    if (c.trajectory.period != p.joints[0].trajectory.period || c.decimation != p.joints[0].decimation ||
-        c.hold != p.joints[0].hold) {
-      r.error = RobotConfigError::kRatesDiffer;
-      r.index = j;
-      return r;
-    }
-  }
-  const kinematics::GeometryError arm_errors[4] = {p.kinematics.arm1.validate(), p.kinematics.arm2.validate(),
-                                                   p.kinematics.arm3.validate(), p.kinematics.arm4.validate()};
+[[nodiscard]] bool check_geometry(const kinematics::WholeBodyParameters<Scalar>& g, RobotConfigResult& r) noexcept {
+  const kinematics::GeometryError arm_errors[4] = {g.arm1.validate(), g.arm2.validate(), g.arm3.validate(),
+                                                   g.arm4.validate()};
   for (std::size_t a = 0; a < 4; ++a) {
     if (arm_errors[a] != kinematics::GeometryError::kNone) {
       r.error = RobotConfigError::kKinematicsInvalid;
       r.index = a;
       r.geometry_error = arm_errors[a];
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace detail
+
+//! Checks every field of `p`. Never throws or allocates.
+template <typename Scalar>
+[[nodiscard]] RobotConfigResult validate(const RobotParameters<Scalar>& p) noexcept {
+  RobotConfigResult r;
+  if (p.decimation < 1) {
+    r.error = RobotConfigError::kDecimationInvalid;
+    return r;
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const JointControllerConfig<Scalar> c = p.joint_config(j);
+    const JointConfigError e = c.validate();
+    if (e != JointConfigError::kNone) {
+      r.error = RobotConfigError::kJointInvalid;
+      r.index = j;
+      r.joint_error = e;
+      if (e == JointConfigError::kTrajectoryInvalid) r.trajectory_error = c.trajectory.validate(c.limits);
+      if (e == JointConfigError::kControllerInvalid) r.controller_error = c.applied_gains().validate(c.controller_period());
       return r;
     }
   }
-  // The IK answers inside the arms' ranges; the trajectory stops at the motors' limits. A wider IK
-  // range would let the IK report kOk for angles the joint never reaches.
+  if (detail::check_geometry(p.kinematics, r)) return r;  // as given (NaN ranges included)
+  // An arm's own range set inside (-pi, pi) must not be wider than its motor's limits; at
+  // +-pi (the full circle, arms_robot()'s) it leaves the motor's limits alone.
   const auto check_range = [&](std::size_t motor, Scalar lo, Scalar hi) {
-    if (r.ok() && (lo < p.joints[motor].limits.angle_min || hi > p.joints[motor].limits.angle_max)) {
+    const Scalar pi = kinematics::detail::kPi<Scalar>;
+    const JointLimits<Scalar>& l = p.joints[motor].limits;
+    if (r.ok() && ((lo > -pi && lo < l.angle_min) || (hi < pi && hi > l.angle_max))) {
       r.error = RobotConfigError::kKinematicsLimitsWider;
       r.index = motor;
     }
@@ -206,6 +304,8 @@ template <typename Scalar>
     check_range(9 + i, p.kinematics.arm4.angle_min[i], p.kinematics.arm4.angle_max[i]);
   }
   if (!r.ok()) return r;
+  // The IK's geometry: the ranges cut to the motors' limits (an empty cut: kAngleRangeEmpty).
+  if (detail::check_geometry(p.ik_geometry(), r)) return r;
   const EncoderCheck<Scalar>& e = p.encoder;
   constexpr int kMaxSamples = 1000000;  // keeps the counters far from overflow
   if (!(e.range_margin >= Scalar(0)) || !std::isfinite(e.range_margin) || !(e.jump_factor > Scalar(1)) ||
@@ -214,80 +314,32 @@ template <typename Scalar>
     r.error = RobotConfigError::kEncoderCheckInvalid;
     return r;
   }
-  if (p.stale.lost_samples <= p.joints[0].decimation || p.stale.lost_samples > 1000000000) {
+  if (p.stale.lost_samples <= p.decimation || p.stale.lost_samples > 1000000000) {
     r.error = RobotConfigError::kStaleCheckInvalid;
   }
   return r;
 }
 
-//! A motor's fault and event bits (robot::fault).
-using FaultMask = std::uint32_t;
+//! validate(p), then the start (measured) angles: every one must be finite (kStartNotFinite and
+//! the motor), a reference cannot start at an unknown angle. What RobotTrajectory and RobotServo check.
+template <typename Scalar>
+[[nodiscard]] RobotConfigResult validate(const RobotParameters<Scalar>& p,
+                                         const std::array<Scalar, kJointCount>& start) noexcept {
+  RobotConfigResult r = validate(p);
+  for (std::size_t j = 0; j < kJointCount && r.ok(); ++j) {
+    if (!std::isfinite(start[j])) {
+      r.error = RobotConfigError::kStartNotFinite;
+      r.index = j;
+    }
+  }
+  return r;
+}
 
-//! Per-motor fault and event bits (a FaultMask), for a firmware log.
-//! Each says what the controller did about it (the reaction is fixed, documented here).
-namespace fault {
-//! The arm's IK target is outside its workspace: the nearest reachable point (inside the
-//! joint limits) is commanded instead and the reference moves there within the rate limits.
-inline constexpr FaultMask kTargetUnreachable = 1u << 0;
-//! No IK branch reaches the target inside the joint limits: the clamped branch whose end point
-//! is nearest the target is commanded (as kTargetUnreachable).
-inline constexpr FaultMask kTargetJointLimit = 1u << 1;
-//! The target (or the wheel command) is NaN/inf, or a continuous joint's (the wheel's) command is
-//! beyond its resolution range (RobotParameters::continuous_range()): the last valid joint command
-//! is held, so the reference brakes to it within the rate limits.
-inline constexpr FaultMask kTargetInvalid = 1u << 2;
-//! The IK was singular (a joint kept at its current angle): informational.
-inline constexpr FaultMask kTargetSingular = 1u << 3;
-//! The reference is outside the angle limits (the joint started outside): it only moves back.
-inline constexpr FaultMask kOutsideAngleLimits = 1u << 4;
-//! The encoder reading is NaN/inf.
-inline constexpr FaultMask kEncoderNotFinite = 1u << 5;
-//! The reading is more than EncoderCheck::range_margin outside the angle limits.
-inline constexpr FaultMask kEncoderOutOfRange = 1u << 6;
-//! The reading is farther than n x EncoderCheck::jump_factor x vmax x Tc from the last accepted
-//! reading, n samples ago.
-inline constexpr FaultMask kEncoderJump = 1u << 7;
-//! A rejected reading within the first hold_samples: the last torque is repeated, PSMC frozen.
-inline constexpr FaultMask kTorqueHeld = 1u << 8;
-//! Rejected readings persisted: the motor's torque is 0 until recovery_samples consistent readings.
-inline constexpr FaultMask kTorqueZero = 1u << 9;
-//! This sample re-engaged a zeroed motor: PSMC restarted bumplessly at the measured angle.
-inline constexpr FaultMask kReengaged = 1u << 10;
-//! No new reference once the ramp to the last one has ended (a missed or late trajectory period):
-//! the last reference is held, never extrapolated.
-inline constexpr FaultMask kReferenceStale = 1u << 11;
-//! No new reference for StaleCheck::lost_samples samples or more: still held; the firmware should stop.
-inline constexpr FaultMask kReferenceLost = 1u << 12;
-//! PSMC saturated (|tau| = F): informational.
-inline constexpr FaultMask kTorqueSaturated = 1u << 13;
-//! The controller is not configured (RobotParameters invalid, or a non-finite start angle): torque 0.
-inline constexpr FaultMask kNotConfigured = 1u << 14;
-//! Lost counts: the motor was zeroed by jump rejections (kEncoderJump until the torque was zeroed),
-//! so its angle can no longer be trusted. Latched: the torque stays 0 until the firmware re-homes
-//! the encoder and calls RobotServo::clear_encoder_fault(). (A NaN or out-of-range fault recovers
-//! by itself after recovery_samples good readings; a jump that is gone within hold_samples is a
-//! glitch, ridden through.)
-inline constexpr FaultMask kEncoderLost = 1u << 15;
-//! The reference of a continuous joint (the wheel) is beyond its resolution range: it can no longer
-//! be moved by the rate limits (see RobotParameters::continuous_range()); the command is held.
-inline constexpr FaultMask kBeyondResolution = 1u << 16;
-
-//! The bits that the trajectory side (RobotTrajectory) sets.
-inline constexpr FaultMask kTrajectoryBits = kTargetUnreachable | kTargetJointLimit | kTargetInvalid |
-                                             kTargetSingular | kOutsideAngleLimits | kBeyondResolution;
-//! The bits that mean something went wrong (not informational).
-inline constexpr FaultMask kFaultBits = kTargetUnreachable | kTargetJointLimit | kTargetInvalid |
-                                            kOutsideAngleLimits | kEncoderNotFinite | kEncoderOutOfRange |
-                                            kEncoderJump | kTorqueHeld | kTorqueZero | kReferenceStale |
-                                            kReferenceLost | kNotConfigured | kEncoderLost | kBeyondResolution;
-
-//! The names of the bits, lowest first, for logs ("target_unreachable", ...).
-inline constexpr std::array<const char*, 17> kNames = {{
-    "target_unreachable", "target_joint_limit", "target_invalid", "target_singular", "outside_angle_limits",
-    "encoder_not_finite", "encoder_out_of_range", "encoder_jump", "torque_held", "torque_zero", "reengaged",
-    "reference_stale", "reference_lost", "torque_saturated", "not_configured", "encoder_lost",
-    "beyond_resolution",
-}};
-}  // namespace fault
+//! The result a default-constructed controller reports.
+[[nodiscard]] inline RobotConfigResult not_configured() noexcept {
+  RobotConfigResult r;
+  r.error = RobotConfigError::kNotConfigured;
+  return r;
+}
 
 }  // namespace arms::robot

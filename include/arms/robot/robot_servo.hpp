@@ -9,8 +9,9 @@
 //! Frame k (theta_ref[k] of every motor, from RobotTrajectory) is reached by a
 //! linear ramp from the reference the servo output last (not from
 //! theta_ref[k-1]), over `span` samples: N = T / Tc normally, so that with
-//! frames on time the output is joint_controller.hpp's linear hold exactly
-//! (r_i = theta_ref[k-1] + (i/N) (theta_ref[k] - theta_ref[k-1]), bit for bit).
+//! frames on time the output is the single joint's linear hold exactly
+//! (r_i = theta_ref[k-1] + (i/N) (theta_ref[k] - theta_ref[k-1]), bit for bit:
+//! both are held_reference() of control/reference_hold.hpp).
 //! Starting from the last output keeps the reference continuous when a frame
 //! comes late or frames are skipped; the span of a motor is stretched beyond N
 //! only when the ramp would be faster than its velocity limit (by more than
@@ -19,12 +20,13 @@
 //! at most vmax (1 + 1/64) per Tc ((I2) at Tc) unless more than 8 periods of
 //! motion pile up (7 frames lost in a row: then the ramp is 8 periods long and
 //! faster); (I3) holds at T (the ramps' slopes change at frame boundaries, see
-//! joint_controller.hpp). With a
+//! reference_hold.hpp). With a
 //! zero-order hold (ReferenceHold::kZeroOrder) the newest theta_ref is output.
 //!
-//! ## Guarantees (each tested in tests/robot/test_robot_controller.cpp)
+//! ## Guarantees (each tested in tests/robot/test_robot_servo.cpp)
 //! * |tau_j| <= min(F_j, torque_max_j) and finite, always: PSMC's own bound
-//!   (psmc.hpp), a held torque is an earlier PSMC output, and 0 otherwise.
+//!   (psmc.hpp) with F = limit_torque(F_j, torque_max_j), a held torque is an
+//!   earlier PSMC output, and 0 otherwise.
 //! * A rejected encoder reading never reaches PSMC. Rejected: NaN/inf; more
 //!   than range_margin outside the angle limits (for a joint that starts
 //!   outside them, outside a window from its start angle that closes as it
@@ -49,7 +51,13 @@
 //!   A frame with the sequence number of the last accepted one is ignored; any
 //!   other is taken (a smaller one: the trajectory side was restarted).
 //! Other motors are unaffected by one motor's fault.
+//!
+//! Its include closure is the parameters (plain data), PSMC, the hold, the
+//! fault bits and the frame: no kinematics solver and no trajectory
+//! modification (checked by the `layers` test).
 #pragma once
+
+#include "arms/config.hpp"
 
 #include <array>
 #include <cmath>
@@ -58,16 +66,17 @@
 #include <limits>
 
 #include "arms/control/psmc.hpp"
-#include "arms/robot/joint_controller.hpp"
+#include "arms/control/reference_hold.hpp"
+#include "arms/robot/faults.hpp"
+#include "arms/robot/reference_frame.hpp"
 #include "arms/robot/robot_parameters.hpp"
-#include "arms/robot/robot_trajectory.hpp"
 
 namespace arms::robot {
 
 //! One control sample of the 12 motors.
 template <typename Scalar = double>
 struct ServoOutput {
-  std::array<Scalar, kJointCount> torque{};     ///< Nm, |tau_j| <= min(F_j, torque_max_j), finite
+  std::array<Scalar, kJointCount> tau{};        ///< torque, Nm, |tau_j| <= min(F_j, torque_max_j), finite
   std::array<Scalar, kJointCount> reference{};  ///< the held reference r given to PSMC, rad
   std::array<FaultMask, kJointCount> faults{};  ///< robot::fault bits (the frame's trajectory bits included)
   FaultMask any = 0;                            ///< OR of `faults`
@@ -83,31 +92,26 @@ class RobotServo {
   using Output = ServoOutput<Scalar>;
 
   //! Unconfigured: every sample outputs zero torque with kNotConfigured.
-  RobotServo() noexcept { config_.error = RobotConfigError::kJointInvalid; }
+  RobotServo() noexcept : config_(not_configured()) {}
 
   //! @param parameters validated here (see config())
   //! @param measured the encoder angles at start, rad: the references start there at rest. All
   //!        must be finite (else config() reports kStartNotFinite and the motor).
-  RobotServo(const Parameters& parameters, const Angles& measured) noexcept : p_(parameters) {
-    config_ = validate(parameters);
-    for (std::size_t j = 0; j < kJointCount && config_.ok(); ++j) {
-      if (!std::isfinite(measured[j])) {
-        config_.error = RobotConfigError::kStartNotFinite;
-        config_.index = j;
-      }
-    }
+  RobotServo(const Parameters& parameters, const Angles& measured) noexcept
+      : p_(parameters), config_(validate(parameters, measured)) {
     if (!config_.ok()) return;
-    n_ = p_.joints[0].decimation;
+    n_ = p_.decimation;
+    const Scalar tc = p_.controller_period();
     for (std::size_t j = 0; j < kJointCount; ++j) {
-      JointControllerConfig<Scalar>& c = p_.joints[j];
-      if (c.limits.torque_max < c.gains.F) c.gains.F = c.limits.torque_max;
-      (void)psmc_[j].configure(c.gains, c.controller_period(), measured[j]);
+      MotorConfig<Scalar>& c = p_.joints[j];
+      c.gains = limit_torque(c.gains, c.limits.torque_max);
+      (void)psmc_[j].configure(c.gains, tc, measured[j]);
       start_[j] = target_[j] = output_[j] = measured[j];
       span_[j] = n_;
       last_good_[j] = measured[j];
       since_good_[j] = 1;
       vmax_[j] = std::fmax(-c.limits.velocity_min, c.limits.velocity_max);
-      jump_max_[j] = p_.encoder.jump_factor * vmax_[j] * c.controller_period();
+      jump_max_[j] = p_.encoder.jump_factor * vmax_[j] * tc;
       // The range window: the limits widened by the margin, and by the start angle of a joint
       // that starts outside them (it closes as the joint comes back, see control_one()).
       low_[j] = std::fmin(c.limits.angle_min, measured[j]) - p_.encoder.range_margin;
@@ -126,7 +130,7 @@ class RobotServo {
   //! Takes a frame whose sequence number differs from the last accepted one; returns whether it did.
   bool set_reference(const Frame& frame) noexcept {
     if (!config_.ok() || frame.sequence == sequence_) return false;
-    const Scalar tc = p_.joints[0].controller_period();
+    const Scalar tc = p_.controller_period();
     for (std::size_t j = 0; j < kJointCount; ++j) {
       start_[j] = output_[j];
       target_[j] = frame.current[j];
@@ -148,7 +152,7 @@ class RobotServo {
   void control(const Angles& measured, Output& out) noexcept {
     out.any = 0;
     if (!config_.ok()) {
-      out.torque.fill(Scalar(0));
+      out.tau.fill(Scalar(0));
       out.reference.fill(Scalar(0));
       out.faults.fill(fault::kNotConfigured);
       out.any = fault::kNotConfigured;
@@ -158,15 +162,12 @@ class RobotServo {
     FaultMask stale = 0;
     if (since_frame_ >= p_.stale.lost_samples) stale |= fault::kReferenceLost;
     for (std::size_t j = 0; j < kJointCount; ++j) {
-      Scalar r = target_[j];
-      if (p_.joints[j].hold == ReferenceHold::kLinear && i < span_[j]) {
-        r = start_[j] + (static_cast<Scalar>(i) / static_cast<Scalar>(span_[j])) * (target_[j] - start_[j]);
-      }
+      const Scalar r = held_reference(p_.hold, start_[j], target_[j], i, span_[j]);
       output_[j] = r;
       out.reference[j] = r;
       FaultMask bits = trajectory_faults_[j] | stale;
       if (since_frame_ >= span_[j]) bits |= fault::kReferenceStale;
-      out.torque[j] = control_one(j, measured[j], r, bits);
+      out.tau[j] = control_one(j, measured[j], r, bits);
       out.faults[j] = bits;
       out.any |= bits;
     }
@@ -251,7 +252,7 @@ class RobotServo {
   }
 
   Parameters p_{};
-  RobotConfigResult config_{};
+  RobotConfigResult config_{};  // declared after p_: initialised from it
   std::array<Psmc<Scalar>, kJointCount> psmc_{};
   Angles start_{};   // the ramp's start: the reference output when the frame was taken, rad
   Angles target_{};  // theta_ref[k] of the newest frame, rad

@@ -26,7 +26,10 @@
 //! Four closed-form IKs and 12 trajectory steps: O(1), noexcept, allocation-free.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -36,21 +39,13 @@
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
 #include "arms/kinematics/wheel_arm.hpp"
+#include "arms/robot/faults.hpp"
+#include "arms/robot/reference_frame.hpp"
 #include "arms/robot/robot_command.hpp"
 #include "arms/robot/robot_parameters.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
 
 namespace arms::robot {
-
-//! What the trajectory rate hands the servo rate: the last two references of every motor.
-//! Plain data (trivially copyable), so it can cross threads through robot::LatestValue.
-template <typename Scalar = double>
-struct ReferenceFrame {
-  std::uint64_t sequence = 0;                 ///< 0 before the first step, then +1 per trajectory period
-  std::array<Scalar, kJointCount> previous{};  ///< theta_ref[k-1], rad
-  std::array<Scalar, kJointCount> current{};   ///< theta_ref[k], rad
-  std::array<FaultMask, kJointCount> faults{};  ///< robot::fault bits of the trajectory side
-};
 
 //! The trajectory rate of the ARMS controller. Allocation-free, noexcept, O(1) per step.
 template <typename Scalar = double>
@@ -64,28 +59,23 @@ class RobotTrajectory {
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
 
   //! Unconfigured: steps report kNotConfigured and keep the frame at zero.
-  RobotTrajectory() noexcept { config_.error = RobotConfigError::kJointInvalid; }
+  RobotTrajectory() noexcept : config_(not_configured()) {}
 
   //! @param parameters validated here (see config())
   //! @param measured the encoder angles at start, rad: every reference starts at rest there, and
   //!        the IK's branch choice starts from them. All must be finite (else config() reports
   //!        kStartNotFinite and the motor: a reference cannot start at an unknown angle).
+  //! The arms' IK runs with parameters.ik_geometry(): the joint ranges are the motors' limits.
   RobotTrajectory(const Parameters& parameters, const Angles& measured) noexcept
-      : p_(parameters),
-        arm1_(parameters.kinematics.arm1),
-        arm2_(parameters.kinematics.arm2),
-        arm3_(parameters.kinematics.arm3),
-        arm4_(parameters.kinematics.arm4) {
-    config_ = validate(parameters);
-    for (std::size_t j = 0; j < kJointCount && config_.ok(); ++j) {
-      if (!std::isfinite(measured[j])) {
-        config_.error = RobotConfigError::kStartNotFinite;
-        config_.index = j;
-      }
-    }
+      : p_(parameters), config_(validate(parameters, measured)) {
     if (!config_.ok()) return;
+    const kinematics::WholeBodyParameters<Scalar> g = p_.ik_geometry();
+    arm1_ = kinematics::WheelArm<Scalar>(g.arm1);
+    arm2_ = kinematics::LegArm<Scalar>(g.arm2);
+    arm3_ = kinematics::LegArm<Scalar>(g.arm3);
+    arm4_ = kinematics::PanTiltArm<Scalar>(g.arm4);
     for (std::size_t j = 0; j < kJointCount; ++j) {
-      joints_[j] = JointTrajectoryModifier<Scalar>(p_.joints[j].limits, p_.joints[j].trajectory, measured[j]);
+      joints_[j] = JointTrajectoryModifier<Scalar>(p_.joints[j].limits, p_.trajectory_settings(j), measured[j]);
       command_[j] = measured[j];
       range_[j] = p_.continuous_range(j);
       frame_.previous[j] = frame_.current[j] = measured[j];
@@ -172,7 +162,7 @@ class RobotTrajectory {
   }
 
   Parameters p_{};
-  RobotConfigResult config_{};
+  RobotConfigResult config_{};  // declared after p_: initialised from it
   kinematics::WheelArm<Scalar> arm1_{kinematics::WheelArmParameters<Scalar>{}};
   kinematics::LegArm<Scalar> arm2_{kinematics::LegArmParameters<Scalar>{}};
   kinematics::LegArm<Scalar> arm3_{kinematics::LegArmParameters<Scalar>{}};

@@ -44,6 +44,8 @@
 //!   path's curvature (and the steering) is kept (status kWheelSpeedLimit).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -22,6 +22,8 @@
 //! explicit spring part to be stable (checked by validate()).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstdint>
 

@@ -45,6 +45,8 @@
 //! own. Once inside, (I1) holds from then on.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 

@@ -4,6 +4,8 @@
 //! modifier's settings, with validation that never throws or allocates.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>

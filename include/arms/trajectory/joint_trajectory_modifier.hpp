@@ -39,6 +39,8 @@
 //! @endcode
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstdint>
 

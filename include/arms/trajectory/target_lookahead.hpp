@@ -161,6 +161,8 @@
 //!    theta32, less on steps (it lands exactly and the QP goes idle).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>

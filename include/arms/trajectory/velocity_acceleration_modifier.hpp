@@ -13,6 +13,8 @@
 //! caught up with it.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdint>

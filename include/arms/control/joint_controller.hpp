@@ -11,83 +11,31 @@
 //! reference r_i below; a control() call beyond the N-th repeats r_N (a missed
 //! trajectory period holds the last reference, it never extrapolates).
 //!
-//! ## The hold (ReferenceHold)
-//! * kLinear (default): r_i = theta_ref[k-1] + (i/N) (theta_ref[k] - theta_ref[k-1]),
-//!   so r_N = theta_ref[k]. The reference PSMC sees is continuous and its
-//!   Tc-rate velocity is the T-rate velocity of theta_ref, so (I1) and (I2)
-//!   hold at Tc as well (a convex combination of two samples inside the limits);
-//!   the Tc-rate acceleration is concentrated at the period boundaries, where
-//!   the velocity changes by at most T amax within one Tc, so (I3) holds at
-//!   the T rate but the Tc-rate second difference reaches N amax there
-//!   (2 amax for ARMS). Cost: the
-//!   reference reaches PSMC (N-1)/N T later than with a zero-order hold.
-//! * kZeroOrder: r_i = theta_ref[k]. No added delay, but a staircase: PSMC's
-//!   inertia feed-forward M p'' and its derivative term see a step of up to
-//!   T vmax every T, i.e. torque spikes of about M T vmax / Tc^2 (0.025 kg m^2,
-//!   14.97 rad/s: ~3000 Nm, clipped at F) — chattering at 1/T.
-//! The choice is measured in examples/exp1_joint_control (docs/exp1.md): on
-//! the Exp. 1 sine with the ARMS default gains and F = 6.36 Nm, the linear
-//! hold tracks within 3.1 mrad (RMS 1.1 mrad) with a smooth torque (RMS
-//! 1.2 Nm, never saturated), while the zero-order hold's staircase makes PSMC
-//! chatter at +-F 99.5 % of the time and the joint does not follow at all
-//! (2.3 rad error). With F = 1000 Nm the zero-order hold tracks too: the
-//! failure is the torque budget, not the law.
+//! ## The hold (ReferenceHold, control/reference_hold.hpp)
+//! kLinear (default): r_i = theta_ref[k-1] + (i/N) (theta_ref[k] - theta_ref[k-1]),
+//! so r_N = theta_ref[k]; (I1) and (I2) hold at Tc as well, (I3) at T.
+//! kZeroOrder: r_i = theta_ref[k]. The reasoning is reference_hold.hpp's.
 #pragma once
+
+#include "arms/config.hpp"
 
 #include <cmath>
 #include <cstdint>
 
+#include "arms/control/joint_config.hpp"
 #include "arms/control/psmc.hpp"
+#include "arms/control/reference_hold.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
 
 namespace arms {
 
-//! How the T-rate reference is held for the Tc-rate controller.
-enum class ReferenceHold : std::uint8_t {
-  kLinear = 0,  ///< linear interpolation between the last two references (default)
-  kZeroOrder,   ///< the newest reference, constant over the period
-};
-
-//! Why a joint controller configuration was rejected.
-enum class JointConfigError : std::uint8_t {
-  kNone = 0,             ///< valid
-  kTrajectoryInvalid,    ///< limits or trajectory settings: see trajectory_error()
-  kControllerInvalid,    ///< PSMC gains or Tc: see controller_error()
-  kDecimationInvalid,    ///< decimation < 1
-};
-
-//! A short English description of `error`.
-[[nodiscard]] constexpr const char* to_string(JointConfigError error) noexcept {
-  switch (error) {
-    case JointConfigError::kNone: return "valid";
-    case JointConfigError::kTrajectoryInvalid: return "invalid joint limits or trajectory settings";
-    case JointConfigError::kControllerInvalid: return "invalid PSMC gains or controller period";
-    case JointConfigError::kDecimationInvalid: return "decimation (controller samples per trajectory sample) must be >= 1";
-  }
-  return "unknown error";
-}
-
-//! Everything one joint needs.
-template <typename Scalar = double>
-struct JointControllerConfig {
-  JointLimits<Scalar> limits{};               ///< rad, rad/s, rad/s^2, Nm
-  TrajectorySettings<Scalar> trajectory{};    ///< T (s), w1, w2
-  PsmcGains<Scalar> gains{};                  ///< eq. (4); the torque is limited to min(gains.F, limits.torque_max), Nm
-  int decimation = 2;                         ///< N = T / Tc, controller samples per trajectory sample (ARMS: 2)
-  ReferenceHold hold = ReferenceHold::kLinear;
-
-  //! Tc = T / N, s.
-  [[nodiscard]] Scalar controller_period() const noexcept {
-    return trajectory.period / static_cast<Scalar>(decimation > 0 ? decimation : 1);
-  }
-};
-
 //! One joint: trajectory modifier + hold + PSMC. Allocation-free, noexcept, O(1) per call.
 template <typename Scalar = double>
 class JointController {
  public:
-  JointController() noexcept : error_(JointConfigError::kDecimationInvalid) {}
+  //! Unconfigured: config_error() is kNotConfigured, control() gives tau = 0.
+  JointController() noexcept : error_(JointConfigError::kNotConfigured) {}
 
   //! @param config the joint's configuration (validated here; see config_error())
   //! @param measured_angle the encoder angle at start, rad: the reference starts
@@ -98,7 +46,7 @@ class JointController {
   //! @note The torque limit applied is min(gains.F, limits.torque_max), so a
   //!       joint's torque limit holds even with gains whose F is +inf.
   JointController(const JointControllerConfig<Scalar>& config, Scalar measured_angle) noexcept : config_(config) {
-    if (config.limits.torque_max < config_.gains.F) config_.gains.F = config.limits.torque_max;  // NaN stays NaN: rejected below
+    config_.gains = config.applied_gains();  // F = min(F, torque_max); NaN stays NaN: rejected below
     if (config.decimation < 1) {
       error_ = JointConfigError::kDecimationInvalid;
       return;
@@ -144,10 +92,7 @@ class JointController {
   //! The reference the next control() call uses, rad: r_i with i = min(calls since update + 1, N).
   [[nodiscard]] Scalar held_reference() const noexcept {
     const int n = config_.decimation;
-    const int i = sub_ < n ? sub_ + 1 : n;
-    if (config_.hold == ReferenceHold::kZeroOrder || i >= n) return ref_;
-    const Scalar f = static_cast<Scalar>(i) / static_cast<Scalar>(n);
-    return ref_prev_ + f * (ref_ - ref_prev_);
+    return arms::held_reference(config_.hold, ref_prev_, ref_, sub_ < n ? sub_ + 1 : n, n);
   }
 
   [[nodiscard]] const JointTrajectoryModifier<Scalar>& trajectory() const noexcept { return trajectory_; }

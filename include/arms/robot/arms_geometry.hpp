@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //! @file
-//! The ARMS defaults of the four arm models: Table I's joint limits and an
-//! ASSUMED geometry (the paper's dimension figure, Fig. 2(b), is not
+//! The ARMS defaults of the four arm models (kinematics/arm_geometry.hpp's
+//! structs): Table I's joint limits (robot/arms_joints.hpp) and an ASSUMED geometry (the paper's dimension figure, Fig. 2(b), is not
 //! available). Replace the numbers with the CAD values; nothing else changes.
 //!
 //! Torso frame Sigma_B (paper Sec. II): origin at the torso centre, x forward,
@@ -18,33 +18,32 @@
 //! wheel radius for an SGM7A-04 (20.1 Nm) wheel; a 0.25 m manipulation link.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cstddef>
 
 #include <Eigen/Core>
 
-#include "arms/kinematics/leg_arm.hpp"
-#include "arms/kinematics/pan_tilt_arm.hpp"
-#include "arms/kinematics/wheel_arm.hpp"
+#include "arms/kinematics/arm_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
 
-namespace arms::kinematics {
+namespace arms::robot {
 
 namespace detail {
 template <typename Scalar>
-[[nodiscard]] constexpr Scalar joint_min(robot::Joint joint) noexcept {
-  return static_cast<Scalar>(robot::arms_joint(joint).limits.angle_min);
+[[nodiscard]] constexpr Scalar joint_min(Joint joint) noexcept {
+  return static_cast<Scalar>(arms_joint(joint).limits.angle_min);
 }
 template <typename Scalar>
-[[nodiscard]] constexpr Scalar joint_max(robot::Joint joint) noexcept {
-  return static_cast<Scalar>(robot::arms_joint(joint).limits.angle_max);
+[[nodiscard]] constexpr Scalar joint_max(Joint joint) noexcept {
+  return static_cast<Scalar>(arms_joint(joint).limits.angle_max);
 }
 }  // namespace detail
 
 //! Arm 1 (wheel arm) with Table I's limits for theta11..13 and the assumed geometry.
 template <typename Scalar = double>
-[[nodiscard]] WheelArmParameters<Scalar> arms_arm1() noexcept {
-  using robot::Joint;
-  WheelArmParameters<Scalar> p;
+[[nodiscard]] kinematics::WheelArmParameters<Scalar> arms_arm1() noexcept {
+  kinematics::WheelArmParameters<Scalar> p;
   p.mount_position = {Scalar(0.20), Scalar(0), Scalar(-0.03)};  // assumed: front of the torso, m
   p.lateral_offset = Scalar(0);                                  // assumed: in the torso's mid-plane
   p.thigh = Scalar(0.18);                                        // assumed, m
@@ -60,9 +59,8 @@ template <typename Scalar = double>
 
 //! Arm 2 (right leg arm) with Table I's limits for theta21..23 and the assumed geometry.
 template <typename Scalar = double>
-[[nodiscard]] LegArmParameters<Scalar> arms_arm2() noexcept {
-  using robot::Joint;
-  LegArmParameters<Scalar> p;
+[[nodiscard]] kinematics::LegArmParameters<Scalar> arms_arm2() noexcept {
+  kinematics::LegArmParameters<Scalar> p;
   p.mount_position = {Scalar(0.05), Scalar(-0.12), Scalar(0)};  // assumed: right side of the torso, m
   p.hip_offset = Scalar(-0.04);                                  // assumed: pitch plane 4 cm further out, m
   p.thigh = Scalar(0.18);                                        // assumed, m
@@ -78,15 +76,14 @@ template <typename Scalar = double>
 //! Arm 3 (left leg arm): the mirror image of arms_arm2(). Its joint 1 range is
 //! then [-30, 90] deg, Table I's theta31 (checked by the tests).
 template <typename Scalar = double>
-[[nodiscard]] LegArmParameters<Scalar> arms_arm3() noexcept {
-  return mirrored(arms_arm2<Scalar>());
+[[nodiscard]] kinematics::LegArmParameters<Scalar> arms_arm3() noexcept {
+  return kinematics::mirrored(arms_arm2<Scalar>());
 }
 
 //! Arm 4 (manipulation arm) with Table I's limits for theta41, theta42 and the assumed geometry.
 template <typename Scalar = double>
-[[nodiscard]] PanTiltArmParameters<Scalar> arms_arm4() noexcept {
-  using robot::Joint;
-  PanTiltArmParameters<Scalar> p;
+[[nodiscard]] kinematics::PanTiltArmParameters<Scalar> arms_arm4() noexcept {
+  kinematics::PanTiltArmParameters<Scalar> p;
   p.mount_position = {Scalar(-0.05), Scalar(0), Scalar(0.06)};  // assumed: top of the torso, m
   p.shoulder_offset = Scalar(0.05);                              // assumed, m
   p.link_length = Scalar(0.25);                                  // assumed, m
@@ -95,4 +92,10 @@ template <typename Scalar = double>
   return p;
 }
 
-}  // namespace arms::kinematics
+//! The four ARMS arms (arms_arm1()..arms_arm4()): the whole-body solver's and the robot's defaults.
+template <typename Scalar = double>
+[[nodiscard]] kinematics::WholeBodyParameters<Scalar> arms_whole_body() noexcept {
+  return {arms_arm1<Scalar>(), arms_arm2<Scalar>(), arms_arm3<Scalar>(), arms_arm4<Scalar>()};
+}
+
+}  // namespace arms::robot

@@ -8,8 +8,9 @@
 #include <random>
 #include <vector>
 
+#include "arms/control/joint_controller.hpp"
+#include "arms/robot/arms_gains.hpp"
 #include "arms/robot/arms_joints.hpp"
-#include "arms/robot/joint_controller.hpp"
 #include "arms/sim/joint_plant.hpp"
 #include "support/test_config.hpp"
 
