@@ -1,5 +1,6 @@
 # Compiles one arms_control header below C++17 and expects arms/config.hpp's #error, then at
-# C++17 and expects no error (so the message, not something else, is what stops C++14).
+# C++17 (with -DCHECK_CXX17=ON) and expects no error (so the message, not something else, is what
+# stops C++14; the self-contained header build covers the others at C++17).
 # Run: cmake -DCXX=<compiler> -DARMS_INCLUDE_DIR=<include dir> -DHEADER=arms/... -P check_cxx17_error.cmake
 cmake_minimum_required(VERSION 3.21)
 foreach(v CXX ARMS_INCLUDE_DIR HEADER)
@@ -26,6 +27,10 @@ endif()
 string(REGEX MATCH "error:[^\n]*" first "${err}")
 if(NOT first MATCHES "arms_control requires C\\+\\+17")
   message(FATAL_ERROR "${HEADER} at -std=c++14: the first error is not the C++17 message: ${first}")
+endif()
+if(NOT CHECK_CXX17)
+  message(STATUS "${HEADER}: -std=c++14 stops at \"${first}\"")
+  return()
 endif()
 execute_process(COMMAND "${CXX}" -std=c++17 -fsyntax-only -I "${ARMS_INCLUDE_DIR}" ${extra} "${source}"
                 RESULT_VARIABLE rc17 ERROR_VARIABLE err17)

@@ -65,7 +65,11 @@ set_tests_properties(layers.check_fails_on_a_broken_tree PROPERTIES PASS_REGULAR
 get_target_property(ARMS_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 foreach(header arms/control/psmc.hpp arms/robot/robot_servo.hpp arms/arms.hpp)
   string(REPLACE "/" "." name "${header}")
+  set(check_cxx17 OFF)
+  if(header STREQUAL "arms/control/psmc.hpp")
+    set(check_cxx17 ON)  # and compiles at C++17: the message is what stops C++14
+  endif()
   add_test(NAME cxx17_error.${name} COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
            -DARMS_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE_DIR=${ARMS_EIGEN_INCLUDE}
-           -DHEADER=${header} -P ${PROJECT_SOURCE_DIR}/cmake/check_cxx17_error.cmake)
+           -DHEADER=${header} -DCHECK_CXX17=${check_cxx17} -P ${PROJECT_SOURCE_DIR}/cmake/check_cxx17_error.cmake)
 endforeach()

@@ -62,9 +62,12 @@ template <typename Scalar>
   return GeometryError::kNone;
 }
 
+//! kNone when `s` is exactly +1 or -1 (|s| neither below nor above 1: exact, without a
+//! floating-point ==, so the header stays clean under -Wfloat-equal; NaN fails both).
 template <typename Scalar>
 [[nodiscard]] inline GeometryError check_sign(Scalar s) noexcept {
-  return (s == Scalar(1) || s == Scalar(-1)) ? GeometryError::kNone : GeometryError::kAxisSignInvalid;
+  const Scalar m = std::fabs(s);
+  return (m >= Scalar(1) && m <= Scalar(1)) ? GeometryError::kNone : GeometryError::kAxisSignInvalid;
 }
 
 template <typename Scalar>
