@@ -413,7 +413,7 @@ class Runner {
 
   RunOptions o_;
   Experiment e_;
-  kinematics::WholeBodyParameters<double> body_ = kinematics::arms_whole_body<double>();
+  kinematics::WholeBodyParameters<double> body_ = robot::arms_whole_body<double>();
   World world_;
   double start_height_ = 0.25;
   std::size_t plan_i_ = 0;

@@ -128,7 +128,7 @@ inline bool build_exp6(const RunOptions& o, Experiment& e, std::string& error) {
   e.stance = p.stance;
   e.planned_min_height = p.stance.height;
   // The handle at Arm 4's end effector in the grasp pose, the torso raised (ground frame at the start).
-  const kinematics::PanTiltArmd arm4(kinematics::arms_arm4<double>());
+  const kinematics::PanTiltArmd arm4(robot::arms_arm4<double>());
   const Eigen::Vector3d handle = arm4.fk(p.grasp) + Eigen::Vector3d(0.0, 0.0, p.raised_height);
   const double hx = 0.05, hy = 0.025, hz = 0.08, drop = 0.05;  // bag half sizes; handle above the bag's top
   const double bag_z = handle.z() - drop - hz;

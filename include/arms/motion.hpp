@@ -6,6 +6,8 @@
 //! See docs/motion.md.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include "arms/motion/generators.hpp"
 #include "arms/motion/keyframe_builder.hpp"
 #include "arms/motion/scenario.hpp"

@@ -22,7 +22,7 @@ using arms::kinematics::WholeBodyParameters;
 
 // A tilted, sign-flipped, offset geometry: the generator must follow every parameter.
 WholeBodyParameters<double> odd_geometry() {
-  WholeBodyParameters<double> b = arms::kinematics::arms_whole_body<double>();
+  WholeBodyParameters<double> b = arms::robot::arms_whole_body<double>();
   b.arm1.mount_rotation = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                           Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
   b.arm1.axis_sign = {-1.0, 1.0, -1.0};
@@ -81,12 +81,12 @@ void check_geometry(const WholeBodyParameters<double>& body, std::uint64_t seed)
   std::printf("worst site error %.3g m, centre of mass %.3g m\n", worst, worst_com);
 }
 
-TEST(MujocoModel, ForwardKinematicsEqualsLibraryFkArmsDefaults) { check_geometry(arms::kinematics::arms_whole_body<double>(), arms::test::kSeed + 401); }
+TEST(MujocoModel, ForwardKinematicsEqualsLibraryFkArmsDefaults) { check_geometry(arms::robot::arms_whole_body<double>(), arms::test::kSeed + 401); }
 
 TEST(MujocoModel, ForwardKinematicsEqualsLibraryFkOddGeometry) { check_geometry(odd_geometry(), arms::test::kSeed + 402); }
 
 TEST(MujocoModel, TotalMassAndActuatorRanges) {
-  const auto body = arms::kinematics::arms_whole_body<double>();
+  const auto body = arms::robot::arms_whole_body<double>();
   const auto masses = arms::robot::arms_mass_properties(body);
   arms::mujoco::World world;
   std::string error;

@@ -32,6 +32,8 @@
 //! code, run before the experiment, and report errors by status.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -41,11 +43,12 @@
 
 #include <Eigen/Core>
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/whole_body.hpp"
 #include "arms/motion/keyframe_builder.hpp"
 #include "arms/motion/scenario.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
 #include "arms/robot/robot_command.hpp"
 #include "arms/robot/tricycle.hpp"

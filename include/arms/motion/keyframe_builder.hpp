@@ -18,7 +18,7 @@
 
 #include <Eigen/Core>
 
-#include "arms/kinematics/arms_geometry.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/kinematics/detail/joint_angles.hpp"
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/leg_arm.hpp"
@@ -33,7 +33,7 @@ namespace arms::motion {
 
 //! The robot the generators plan for.
 struct RobotModel {
-  kinematics::WholeBodyParameters<double> body = kinematics::arms_whole_body<double>();  ///< the four arms
+  kinematics::WholeBodyParameters<double> body = robot::arms_whole_body<double>();  ///< the four arms
   //! x_B of the passive wheels' axle midpoint (the tricycle's frame A), m. ASSUMED -0.15 m (tricycle.hpp).
   double passive_axle_x = -0.15;
   //! Tricycle geometry; contact_x and contact_y are recomputed from the posture (wheel contact - A), and

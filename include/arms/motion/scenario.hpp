@@ -22,6 +22,8 @@
 //! sampled as NaN or infinity.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>

@@ -123,7 +123,7 @@ namespace detail {
 //! | Arm 2/3 hip, thigh, shank | 0.3, 0.7, 0.4 | rods (the knee motor in the thigh) |
 //! | Arm 4 yaw body, link | 0.3, 0.5 | rod 0.05 m; rod 0.25 m |
 [[nodiscard]] inline MassProperties arms_mass_properties(
-    const kinematics::WholeBodyParameters<double>& body = kinematics::arms_whole_body<double>()) noexcept {
+    const kinematics::WholeBodyParameters<double>& body = robot::arms_whole_body<double>()) noexcept {
   MassProperties m;
   m.torso = detail::box(6.0, Eigen::Vector3d(0.10, 0.0, 0.0), 0.40, 0.24, 0.10);
   m.passive_wheel = detail::disc_y(0.2, m.passive.radius, 0.03);

@@ -64,6 +64,8 @@
 //! @endcode
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

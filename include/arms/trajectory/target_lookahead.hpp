@@ -117,6 +117,8 @@
 //! paper's: docs/no_overshoot.md.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
