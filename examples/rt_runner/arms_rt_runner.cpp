@@ -256,8 +256,8 @@ void print_stats(const char* name, double rate_hz, const arms_rt::PeriodStats& s
 //! The name of fault bit `bit` (robot::fault), "bit_N" for one without a name. The only place that
 //! knows how the names are looked up.
 std::string fault_name(std::size_t bit) {
-  const auto& names = arms::robot::fault::kNames;
-  return bit < names.size() ? std::string(names[bit]) : "bit_" + std::to_string(bit);
+  const int b = static_cast<int>(bit);
+  return b < arms::robot::fault::kCount ? std::string(arms::robot::fault::name(b)) : "bit_" + std::to_string(bit);
 }
 
 //! Per motor and fault bit: in how many servo samples it was set, and the first one (filled by

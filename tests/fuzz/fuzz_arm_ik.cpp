@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "arms/kinematics.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "fuzz_input.hpp"
 
 namespace {
@@ -52,7 +53,7 @@ void run(Input& in) {
   const bool from_fk = what & 0x10;  // the target is FK of angles inside the limits
   const std::uint8_t branch = (what & 0x20) ? in.byte() % 5 : kin::kClosestBranch;
   if ((what & 3) <= 1) {  // Arms 2 and 3
-    const kin::LegArm<Scalar> arm((what & 3) == 0 ? kin::arms_arm2<Scalar>() : kin::arms_arm3<Scalar>());
+    const kin::LegArm<Scalar> arm((what & 3) == 0 ? arms::robot::arms_arm2<Scalar>() : arms::robot::arms_arm3<Scalar>());
     const auto& p = arm.parameters();
     const V3 q_true = angles<Scalar, 3>(in, p.angle_min, p.angle_max, true);
     const V3 target = from_fk ? arm.fk(q_true) : V3(in.any<Scalar>(Scalar(0.3)), in.any<Scalar>(Scalar(0.3)), in.any<Scalar>(Scalar(0.3)));
@@ -70,7 +71,7 @@ void run(Input& in) {
     const V3 q_any = angles<Scalar, 3>(in, p.angle_min, p.angle_max, false);
     if (q_any.allFinite() && q_any.cwiseAbs().maxCoeff() <= Scalar(1e6)) ARMS_FUZZ_CHECK(arm.fk(q_any).allFinite());
   } else if ((what & 3) == 2) {  // Arm 1
-    const kin::WheelArm<Scalar> arm(kin::arms_arm1<Scalar>());
+    const kin::WheelArm<Scalar> arm(arms::robot::arms_arm1<Scalar>());
     const auto& p = arm.parameters();
     const V3 q_true = angles<Scalar, 3>(in, p.angle_min, p.angle_max, true);
     kin::WheelTarget<Scalar> target = arm.fk(q_true);
@@ -89,7 +90,7 @@ void run(Input& in) {
     if (distance<Scalar>(target.position, p.mount_position) > 1.01 * reach) ARMS_FUZZ_CHECK(r.status != kin::IkStatus::kOk);
   } else {  // Arm 4: a point or a direction
     using V2 = Eigen::Matrix<Scalar, 2, 1>;
-    const kin::PanTiltArm<Scalar> arm(kin::arms_arm4<Scalar>());
+    const kin::PanTiltArm<Scalar> arm(arms::robot::arms_arm4<Scalar>());
     const auto& p = arm.parameters();
     const V2 q_true = angles<Scalar, 2>(in, p.angle_min, p.angle_max, true);
     const V3 target = from_fk ? arm.fk(q_true) : V3(in.any<Scalar>(Scalar(0.3)), in.any<Scalar>(Scalar(0.3)), in.any<Scalar>(Scalar(0.3)));

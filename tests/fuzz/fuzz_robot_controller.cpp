@@ -22,7 +22,7 @@ void run(Input& in) {
   arms::robot::RobotParameters<Scalar> params = arms::robot::arms_robot<Scalar>();
   const std::uint8_t how = in.byte();
   if (how & 1) {
-    for (auto& j : params.joints) j.trajectory.mode = arms::TrajectoryMode::kPaper;
+    for (auto& j : params.joints) j.mode = arms::TrajectoryMode::kPaper;
   }
   typename Controller::Angles measured{};
   for (std::size_t j = 0; j < measured.size(); ++j) {
@@ -35,7 +35,7 @@ void run(Input& in) {
   if (!robot.config().ok()) return;  // the ARMS parameters validate; nothing to check otherwise
   typename Controller::Command command;
   typename Controller::Output out;
-  const int decimation = params.joints[0].decimation;
+  const int decimation = params.decimation;
   int updates = 0;  // at most 4000 trajectory periods per input (2 s of robot time)
   for (int k = 0; k < 3000 && !in.empty() && updates < 4000; ++k) {
     const std::uint8_t tag = in.byte();
@@ -72,8 +72,8 @@ void run(Input& in) {
         robot.control(measured, out);
         for (std::size_t j = 0; j < measured.size(); ++j) {
           const Scalar bound = std::min(params.joints[j].gains.F, params.joints[j].limits.torque_max);
-          ARMS_FUZZ_CHECK(std::isfinite(out.torque[j]));
-          ARMS_FUZZ_CHECK(std::fabs(out.torque[j]) <= bound);
+          ARMS_FUZZ_CHECK(std::isfinite(out.tau[j]));
+          ARMS_FUZZ_CHECK(std::fabs(out.tau[j]) <= bound);
         }
       }
     }

@@ -5,6 +5,8 @@
 //! -Wfloat-equal: users build the headers with it. Ground floor: includes only the standard library.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <functional>
 
 namespace arms::detail {

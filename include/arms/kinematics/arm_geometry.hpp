@@ -21,7 +21,7 @@
 
 #include "arms/kinematics/geometry_error.hpp"
 
-
+namespace arms::kinematics {
 
 //! Geometry and joint limits of Arm 1. An aggregate: every number a user with the CAD model would change.
 template <typename Scalar = double>

@@ -4,6 +4,8 @@
 //! every arm's parameter struct shares (mount rotation, per-joint offset, axis sign and range).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -4,6 +4,8 @@
 //! solution branch was taken and how far the answer is from the target.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cstdint>
 
 #include <Eigen/Core>

@@ -11,6 +11,8 @@
 //! Allocation: the builder allocates (it builds a Scenario and messages); configuration code.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -22,6 +22,8 @@
 //! column of the first bad input, never by exception (a read error included).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>

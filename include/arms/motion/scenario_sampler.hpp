@@ -61,6 +61,8 @@
 //!
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -21,6 +21,8 @@
 //! by h a / g, about 3 mm at the generators' 0.1 m/s^2: inside the stated margin.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -55,7 +57,7 @@ inline constexpr double kRequiredStabilityMargin = 0.03;
   for (std::size_t i = 1; i < n; ++i) {
     const Eigen::Vector2d v = pts[i];
     std::size_t j = i;
-    while (j > 0 && (pts[j - 1].x() > v.x() || (pts[j - 1].x() == v.x() && pts[j - 1].y() > v.y()))) {
+    while (j > 0 && (pts[j - 1].x() > v.x() || (!(pts[j - 1].x() < v.x()) && pts[j - 1].y() > v.y()))) {
       pts[j] = pts[j - 1];
       --j;
     }

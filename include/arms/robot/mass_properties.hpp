@@ -28,6 +28,8 @@
 //! physics engine's centre of mass).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>

@@ -62,6 +62,8 @@
 //! finite, and m (m+1) / 2 is exact in the scalar type.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

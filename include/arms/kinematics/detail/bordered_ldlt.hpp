@@ -24,6 +24,8 @@
 //! Eigen's pivoting LDLT of a fixed 6x6 runs its blocked dynamic-size kernels: slower at this size.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <Eigen/Core>
 
 namespace arms::kinematics::detail {

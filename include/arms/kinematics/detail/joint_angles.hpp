@@ -4,6 +4,8 @@
 //! angles and back (phi = sign theta + offset), and the finiteness check of an angle vector.
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>

@@ -5,6 +5,8 @@
 //! least cost).
 #pragma once
 
+#include "arms/config.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
