@@ -3,6 +3,7 @@
 // not the controller's model), every Tc = 0.25 ms. The torque saturates at F and the joint returns
 // along the sliding surface without overshoot.
 #include <arms/control/psmc.hpp>
+#include <arms/robot/arms_gains.hpp>
 #include <arms/robot/arms_joints.hpp>
 #include <arms/sim/joint_plant.hpp>
 

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // 04: the whole joint (arms::JointController): trajectory modification every T = 0.5 ms, the
 // linear hold between the rates, PSMC every Tc = T / 2, on a simulated joint tracking a sine.
+#include <arms/robot/arms_gains.hpp>
 #include <arms/robot/arms_joints.hpp>
-#include <arms/robot/joint_controller.hpp>
+#include <arms/control/joint_controller.hpp>
 #include <arms/sim/joint_plant.hpp>
 
 #include <algorithm>

@@ -3,6 +3,7 @@
 // computed; the feasible one closest to the current angles is taken unless one is asked for.
 // A target out of reach gets the nearest reachable point and an honest status.
 #include <arms/kinematics.hpp>
+#include <arms/robot/arms_geometry.hpp>
 
 #include <cstdio>
 #include <cstring>
@@ -13,7 +14,7 @@ int main(int argc, char** argv) {
     return std::strcmp(argv[1], "--help") == 0 ? 0 : 2;
   }
   namespace kin = arms::kinematics;
-  const kin::LegArmd leg(kin::arms_arm2());  // the ARMS geometry (assumed numbers) and Table I's limits
+  const kin::LegArmd leg(arms::robot::arms_arm2());  // the ARMS geometry (assumed numbers) and Table I's limits
   const Eigen::Vector3d q(-0.2, 0.3, -0.9);    // theta21..theta23, rad
   const Eigen::Vector3d foot = leg.fk(q);       // torso frame, m
 

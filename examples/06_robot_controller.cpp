@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 2; ++i) controller.control(measured, out);  // every Tc: 12 PSMC samples
   for (std::size_t j = 0; j < robot::kJointCount; ++j) {
     std::printf("%-8s reference %8.4f rad  torque %7.3f Nm  faults 0x%x\n",
-                std::string(robot::kArmsJoints[j].name).c_str(), out.reference[j], out.torque[j],
+                std::string(robot::kArmsJoints[j].name).c_str(), out.reference[j], out.tau[j],
                 static_cast<unsigned>(out.faults[j]));
   }
   return out.any == 0 ? 0 : 1;

@@ -36,6 +36,7 @@
 #include "arms/kinematics/wheel_arm.hpp"
 #include "arms/motion/generators.hpp"
 #include "arms/motion/scenario.hpp"
+#include "arms/motion/scenario_sampler.hpp"
 #include "arms/robot/mass_properties.hpp"
 
 namespace arms::motion {

@@ -38,6 +38,7 @@
 #include <Eigen/Geometry>
 
 #include "arms/kinematics/whole_body.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/arms_joints.hpp"
 
 namespace arms::robot {
