@@ -123,6 +123,12 @@ class Sampler {
     times_.resize(n);
     for (std::size_t i = 0; i < n; ++i) times_[i] = keys_[i].t;
     slopes_.assign(n, std::array<double, kChannelCount>{});
+    // Secants d_k = (y_{k+1} - y_k) / h_k: the values Scenario::add() bounded (same expression).
+    secants_.assign(n > 0 ? n - 1 : 0, std::array<double, kChannelCount>{});
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const double h = times_[k + 1] - times_[k];
+      for (std::size_t c = 0; c < kChannelCount; ++c) secants_[k][c] = (keys_[k + 1].value[c] - keys_[k].value[c]) / h;
+    }
     // Fritsch-Carlson / Brodlie tangents; zero at both ends (file comment).
     for (std::size_t k = 1; k + 1 < n; ++k) {
       const double h0 = times_[k] - times_[k - 1];
@@ -130,8 +136,8 @@ class Sampler {
       const double w1 = 2.0 * h1 + h0;
       const double w2 = h1 + 2.0 * h0;
       for (std::size_t c = 0; c < kChannelCount; ++c) {
-        const double d0 = (keys_[k].value[c] - keys_[k - 1].value[c]) / h0;
-        const double d1 = (keys_[k + 1].value[c] - keys_[k].value[c]) / h1;
+        const double d0 = secants_[k - 1][c];
+        const double d1 = secants_[k][c];
         double m = 0.0;
         if (d0 * d1 > 0.0) {
           m = (w1 + w2) / (w1 / d0 + w2 / d1);
@@ -258,9 +264,10 @@ class Sampler {
       const auto& y1 = keys_[k + 1].value;
       const auto& m0 = slopes_[k];
       const auto& m1 = slopes_[k + 1];
+      const auto& d = secants_[k];
       for (std::size_t c = 0; c < kChannelCount; ++c) {
         value[c] = h00 * y0[c] + h10 * h * m0[c] + h01 * y1[c] + h11 * h * m1[c];
-        rate[c] = g01 * ((y1[c] - y0[c]) / h) + g10 * m0[c] + g11 * m1[c];
+        rate[c] = g01 * d[c] + g10 * m0[c] + g11 * m1[c];
       }
       angle = saturate(angle_[k] + segment_integral(k, s));
       out.segment = static_cast<std::uint32_t>(k);
@@ -300,6 +307,7 @@ class Sampler {
   std::vector<Keyframe> keys_;
   std::vector<double> times_;
   std::vector<std::array<double, kChannelCount>> slopes_;
+  std::vector<std::array<double, kChannelCount>> secants_;  ///< (y_{k+1} - y_k) / h_k per segment
   std::vector<double> angle_;  ///< theta_w^cmd at each keyframe, rad
   std::size_t cursor_ = 0;
   bool project_ = false;
