@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fuzz_input.hpp"
 #include "replay/csv.hpp"
@@ -24,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (file == nullptr) return 0;
   if (text.empty()) (void)std::fgetc(file);  // at the end at once
   std::string joined;
-  int round_trips = 0;  // the writer's round trip for the first fields only
+  std::vector<double> values;  // the first finite numbers parsed: written and read back below
   {
     csv::LineReader reader(file, chunk);
     std::string_view line;
@@ -40,24 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::string_view trimmed = csv::trim(field);
         ARMS_FUZZ_CHECK(trimmed.size() <= field.size());
         double value = 0;
-        if (csv::parse_double(field, value) && std::isfinite(value) && round_trips++ < 16) {
-          char buffer[64] = {};
-          std::FILE* out = fmemopen(buffer, sizeof buffer - 1, "w");
-          if (out != nullptr) {
-            {
-              csv::Writer writer(out);
-              writer.field(value);
-              writer.end_row();
-              (void)writer.flush();
-            }
-            std::fclose(out);
-            std::string_view written(buffer, std::strlen(buffer));
-            while (!written.empty() && (written.back() == '\n' || written.back() == '\r')) written.remove_suffix(1);
-            double back = 0;
-            ARMS_FUZZ_CHECK(csv::parse_double(written, back));
-            ARMS_FUZZ_CHECK(std::memcmp(&back, &value, sizeof value) == 0 || (back == 0 && value == 0));
-          }
-        }
+        if (csv::parse_double(field, value) && std::isfinite(value) && values.size() < 64) values.push_back(value);
         if (comma == std::string_view::npos) break;
         start = comma + 1;
       }
@@ -65,6 +49,30 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ARMS_FUZZ_CHECK(!reader.failed());
   }
   std::fclose(file);
+  if (!values.empty()) {  // one writer, one row per number, read back bit for bit
+    std::vector<char> buffer(values.size() * 40 + 1, '\0');
+    std::FILE* out = fmemopen(buffer.data(), buffer.size() - 1, "w");
+    if (out != nullptr) {
+      {
+        csv::Writer writer(out);
+        for (const double v : values) {
+          writer.field(v);
+          writer.end_row();
+        }
+        ARMS_FUZZ_CHECK(writer.flush());
+      }
+      std::fclose(out);
+      std::string_view written(buffer.data());
+      for (const double v : values) {
+        const std::size_t newline = written.find('\n');
+        ARMS_FUZZ_CHECK(newline != std::string_view::npos);
+        double back = 0;
+        ARMS_FUZZ_CHECK(csv::parse_double(written.substr(0, newline), back));
+        ARMS_FUZZ_CHECK(std::memcmp(&back, &v, sizeof v) == 0);
+        written.remove_prefix(newline + 1);
+      }
+    }
+  }
   // The lines joined again are the input, less one final '\n'.
   std::string expected = text;
   if (!expected.empty() && expected.back() == '\n') expected.pop_back();

@@ -50,11 +50,15 @@
 //! kMarginUlps (m+1) eps (|theta_ref[k-1]| + |y|) in hand (never below 0),
 //! which covers those (m+1) half-ulps; brake_step never rounds a braking step
 //! longer than the exact one (below). So a reference that takes at most u*
-//! and then brakes does not pass y, and it stops at most the margin short:
-//! with the resolution floor of JointLimits / TrajectorySettings::validate
-//! (A >= kMinResolutionUlps eps S, S >= |theta_ref|, |y|) the margin is at
-//! most A (m+1) / 4, so u* minus the margin stays positive for m >= 1 and
-//! the final rest is within 8 eps S <= A / 2 of y: within T^2 |a| of it.
+//! and then brakes does not pass y. One such step may stop short by about the
+//! margin; a reference that takes the largest safe step again every sample
+//! (at most one brake faster than its last step: step 2's second branch and
+//! the stop target of the no-overshoot mode do) shrinks the gap until m = 0,
+//! where the margin is 4 eps (|theta_ref[k-1]| + |y|) <= 8 eps S. With the
+//! resolution floor of TrajectorySettings::validate (A >= kMinResolutionUlps
+//! eps S, S >= |theta_ref|, |y|) that is at most A / 2: the reference rests
+//! within T^2 |a| / 2 of y (tests/trajectory/test_braking.cpp measures at
+//! most 0.27 A at the floor itself, a few ulps in ordinary configurations).
 //!
 //! *Overflow.* Every quantity here is bounded by the validated magnitudes:
 //! with |theta_ref|, |y| <= R (the joint's range, JointLimits::range) the
