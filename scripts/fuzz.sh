@@ -43,15 +43,18 @@ run_one() {
     return 1
   fi
 }
-status=0
+passed=0
+failed=0
 pids=()
+collect() { if wait "$1"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi; }
 for name in "${targets[@]}"; do
   run_one "$name" &
   pids+=($!)
   if (( ${#pids[@]} >= parallel )); then
-    wait "${pids[0]}" || status=1
+    collect "${pids[0]}"
     pids=("${pids[@]:1}")
   fi
 done
-for pid in "${pids[@]}"; do wait "$pid" || status=1; done
-exit $status
+for pid in "${pids[@]}"; do collect "$pid"; done
+echo "fuzz: $passed passed, $failed failed"
+(( failed == 0 ))
