@@ -97,7 +97,9 @@
 //!     lies in I(p) and is safe (it continues the same braking path), so the
 //!     largest safe step u* is >= lo, and the result min(u*, hi) is safe
 //!     (the excursion is increasing in u).
-//!  3. Step 2's braking branch takes that same braking step: safe.
+//!  3. Step 2's second branch takes that same braking step, or a step between
+//!     it and the candidate (angle_limit_filter.hpp): safe either way, since
+//!     the excursion is increasing in the step.
 //! Hence theta_ref[k] <= theta_ref[k] + D <= theta_cmd[k] <= c_f.
 //! Ramps *inside* the velocity limit are not covered, and cannot be by any
 //! filter that passes them bit-identically: on the ramp at speed v_c it learns
