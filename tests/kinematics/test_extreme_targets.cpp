@@ -11,6 +11,7 @@
 #include <random>
 
 #include "arms/kinematics.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "support/test_config.hpp"
 
 namespace {
@@ -58,10 +59,10 @@ void run_arms(std::uint64_t seed, long count) {
   using V3 = Eigen::Matrix<Scalar, 3, 1>;
   using V2 = Eigen::Matrix<Scalar, 2, 1>;
   std::mt19937_64 rng(seed);
-  const kin::WheelArm<Scalar> arm1(kin::arms_arm1<Scalar>());
-  const kin::LegArm<Scalar> arm2(kin::arms_arm2<Scalar>());
-  const kin::LegArm<Scalar> arm3(kin::arms_arm3<Scalar>());
-  const kin::PanTiltArm<Scalar> arm4(kin::arms_arm4<Scalar>());
+  const kin::WheelArm<Scalar> arm1(arms::robot::arms_arm1<Scalar>());
+  const kin::LegArm<Scalar> arm2(arms::robot::arms_arm2<Scalar>());
+  const kin::LegArm<Scalar> arm3(arms::robot::arms_arm3<Scalar>());
+  const kin::PanTiltArm<Scalar> arm4(arms::robot::arms_arm4<Scalar>());
   long far = 0;
   for (long n = 0; n < count; ++n) {
     const V3 target = extreme_point<Scalar>(rng);
@@ -116,7 +117,7 @@ TEST(ExtremeTargets, PerArmIkIsFiniteAndHonestFloat) { run_arms<float>(arms::tes
 
 // The reported case: Arm 2, target (0.05, -1e200, 0).
 TEST(ExtremeTargets, ReportedCase) {
-  const kin::LegArm<double> arm2(kin::arms_arm2<double>());
+  const kin::LegArm<double> arm2(arms::robot::arms_arm2<double>());
   const auto r = arm2.ik(Eigen::Vector3d(0.05, -1e200, 0), Eigen::Vector3d::Zero());
   EXPECT_EQ(r.status, kin::IkStatus::kUnreachable);
   EXPECT_TRUE(std::isfinite(r.error));
