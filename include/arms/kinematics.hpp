@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 //! @file
 //! Umbrella header of the kinematics/ area: closed-form IK, FK and Jacobians
-//! of the four ARMS arms (paper Fig. 3, "inverse kinematics") (the ARMS values are robot/arms_geometry.hpp).
+//! of the four ARMS arms (paper Fig. 3, "inverse kinematics") and their parameter structs;
+//! the ARMS values are robot/arms_geometry.hpp.
 #pragma once
 
 #include "arms/config.hpp"

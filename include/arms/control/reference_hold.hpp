@@ -21,7 +21,7 @@
 //! * kZeroOrder: r_i = target. No added delay, but a staircase: PSMC's
 //!   inertia feed-forward M p'' and its derivative term see a step of up to
 //!   T vmax every T, i.e. torque spikes of about M T vmax / Tc^2 (0.025 kg m^2,
-//!   14.97 rad/s: ~3000 Nm, clipped at F): chattering at 1/T. docs/design.md
+//!   14.97 rad/s: ~3000 Nm, clipped at F): chattering at 1/T. docs/exp1.md
 //!   has the measurement (examples/exp1_joint_control).
 #pragma once
 

@@ -164,12 +164,14 @@ struct RobotParameters {
   }
 };
 
+namespace detail {
 //! An arm's joint range that leaves the motor's limits alone: the full circle [-pi, pi].
 template <typename Scalar, std::size_t N>
 inline void full_circle(std::array<Scalar, N>& angle_min, std::array<Scalar, N>& angle_max) noexcept {
   angle_min.fill(-kinematics::detail::kPi<Scalar>);
   angle_max.fill(kinematics::detail::kPi<Scalar>);
 }
+}  // namespace detail
 
 //! The ARMS robot: Table I, the assumed accelerations and inertias (arms_joints.hpp), the ARMS
 //! default PSMC gains (arms_gains.hpp), T = 0.5 ms, N = 2 (Tc = 0.25 ms, the paper's 2 kHz /
@@ -194,10 +196,10 @@ template <typename Scalar = double>
   p.decimation = 2;
   p.hold = ReferenceHold::kLinear;
   p.kinematics = arms_whole_body<Scalar>();
-  full_circle(p.kinematics.arm1.angle_min, p.kinematics.arm1.angle_max);
-  full_circle(p.kinematics.arm2.angle_min, p.kinematics.arm2.angle_max);
-  full_circle(p.kinematics.arm3.angle_min, p.kinematics.arm3.angle_max);
-  full_circle(p.kinematics.arm4.angle_min, p.kinematics.arm4.angle_max);
+  detail::full_circle(p.kinematics.arm1.angle_min, p.kinematics.arm1.angle_max);
+  detail::full_circle(p.kinematics.arm2.angle_min, p.kinematics.arm2.angle_max);
+  detail::full_circle(p.kinematics.arm3.angle_min, p.kinematics.arm3.angle_max);
+  detail::full_circle(p.kinematics.arm4.angle_min, p.kinematics.arm4.angle_max);
   return p;
 }
 

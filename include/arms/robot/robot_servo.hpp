@@ -23,7 +23,7 @@
 //! reference_hold.hpp). With a
 //! zero-order hold (ReferenceHold::kZeroOrder) the newest theta_ref is output.
 //!
-//! ## Guarantees (each tested in tests/robot/test_robot_servo.cpp)
+//! ## Guarantees (each tested in tests/robot/test_robot_servo.cpp or test_robot_controller.cpp)
 //! * |tau_j| <= min(F_j, torque_max_j) and finite, always: PSMC's own bound
 //!   (psmc.hpp) with F = limit_torque(F_j, torque_max_j), a held torque is an
 //!   earlier PSMC output, and 0 otherwise.
