@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Writes the seed corpus of every fuzz target: tests/fuzz/corpus/<target>/seed_NNN.
+"""Writes the seed corpus of every fuzz target: tests/fuzz/corpus/<target>/seed_NNN, and the
+hand-made regression inputs of the bad-input classes fixed so far: tests/fuzz/regression/<target>/case_*.
+(Crash inputs found by scripts/fuzz.sh are copied into tests/fuzz/regression/<target>/ by hand;
+this script never deletes them.)
 
 Deterministic (seeded): running it again gives the same files. Usage:
     /usr/bin/python3 tests/fuzz/make_corpus.py [output directory, default: tests/fuzz/corpus]
@@ -7,6 +10,7 @@ The binary targets get short random byte strings with a few hand-chosen leading 
 select the scalar type, the kind of limits, the arm, ...); the text targets get small valid and
 broken CSV texts. Keep the files tiny: libFuzzer grows them itself.
 """
+import math
 import os
 import random
 import shutil
@@ -73,5 +77,46 @@ def main():
     write("csv", [bytes([rng.randrange(256)]) + c.encode() for c in csvs])
 
 
+def u16(x):
+    return struct.pack(">H", max(0, min(65535, int(round(x * 65535)))))
+
+
+def regression():
+    """Inputs that encode the reported failures, in the harnesses' formats (fuzz_*.cpp)."""
+    directory = os.path.join(HERE, "regression")
+
+    def put(target, name, data):
+        os.makedirs(os.path.join(directory, target), exist_ok=True)
+        with open(os.path.join(directory, target, "case_" + name), "wb") as f:
+            f.write(data)
+
+    def raw(v):  # Input::any(): tag 0 = a raw bit pattern (little-endian)
+        return bytes([0]) + struct.pack("<d", v)
+
+    # fuzz_trajectory, double: an unlimited joint like the wheel (T = 0.5 ms, symmetric rates,
+    # |a| = 200, vmax = 15), then a stream of raw commands, held after the input ends.
+    def wheel(mode_bits, commands):
+        head = bytes([0, 0x20 | 0x40 | 0x80 | 3]) + u16(math.log10(200) / 3.5) + u16((math.log10(150) + 3) / 9)
+        head += u16(0.5) + u16(0.5) + bytes([0x03 | mode_bits]) + u16(0.5)
+        return head + b"".join(bytes([0]) + raw(c) for c in commands)
+
+    put("trajectory", "unlimited_huge_paper", wheel(0, [0, -1e308, 1e308, -1e308, 0]))
+    put("trajectory", "unlimited_huge_no_overshoot", wheel(4, [0, 1e308, 0, 0]))
+    # the same joint with limits about [-1, 1] (kind 0: centre, width), a command far beyond held
+    def limited(mode_bits, command, type_byte=0):
+        head = bytes([type_byte, 0x20 | 0x40 | 0x80 | 0]) + u16(math.log10(200) / 3.5) + u16((math.log10(150) + 3) / 9)
+        head += u16(0.5) + u16((2 - 0.01) / (6 - 0.01)) + bytes([0x03 | mode_bits]) + u16(0.5)
+        return head + bytes([0]) + raw(command)
+
+    put("trajectory", "far_command_no_overshoot_double", limited(4, 5.6e10))
+    put("trajectory", "near_limit_command_paper", limited(0, 1.0 + 3e-2))
+    # fuzz_arm_ik, double, Arm 2: the target (0.05, -1e200, 0)
+    ik = bytes([0, 0x00]) + u16(0.5) * 3
+    ik += bytes([4]) + u16((0.05 / 0.3 + 2) / 4)  # typical 0.3 times uniform(-2, 2)
+    ik += raw(-1e200) + bytes([1, 3])            # -1e200, then 0
+    put("arm_ik", "leg_target_1e200", ik)
+
+
 if __name__ == "__main__":
     main()
+    regression()
