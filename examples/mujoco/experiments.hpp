@@ -60,15 +60,21 @@ inline bool build_exp2(const RunOptions&, Experiment& e, std::string& error) {
 
 //! exp3 (the paper's Exp. 3): Arms 2, 3 and 4 take a bucket-sized free body (0.3 kg + --payload-kg,
 //! 0.2 x 0.2 x 0.15 m) by squeezing it, contact friction only (no weld), then the robot drives forward
-//! 0.15 m/s holding it. The feet (Arms 2 and 3) are commanded 1.5 cm inside the object's sides, so PSMC
-//! presses until its torque saturates at F: the torque-bounded grasp. The object rests on a 3 cm block
-//! (the generator's grasp height 11 cm above the ground is the object's centre plus 5 mm: the grasp lifts
-//! it off the block), in front of the torso and behind the wheel. Carried: from the closed grasp (3 s)
-//! to the release (10 s), the object's centre above 2 cm and within 0.15 m of the feet's midpoint.
+//! 0.15 m/s holding it and puts it down. The feet (Arms 2 and 3) are commanded 1.5 cm inside the object's
+//! sides, so PSMC presses until its torque nears F: the torque-bounded grasp. The object rests on a
+//! 4.5 cm block in front of the torso and behind the wheel, its centre 1 cm above the generator's grasp
+//! height (0.11 m above the ground). Two choices the physics forced (docs/simulation.md):
+//!  * grasping at or above the centre of a box resting on a fixed support lets the feet's friction hold
+//!    the front of the robot up on the box: the wheel unloads and spins in place (seeds 2-4 and a 1 kg
+//!    payload drove 35-96 % short). Grasping below the centre loads the wheel instead;
+//!  * two point contacts leave the box free to swing about the line between them; the feet's pads get a
+//!    torsional friction of 2 cm (a contact patch, MuJoCo's condim 4) instead of a point's 5 mm.
+//! Carried: from the closed grasp to the release, the object's centre above 2 cm and within 0.15 m of
+//! the feet's midpoint.
 inline bool build_exp3(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp3";
   motion::DriveGraspParameters p;
-  const double half = 0.10, height = 0.15, block = 0.03;
+  const double half = 0.10, height = 0.15, block = 0.045;
   p.object = Eigen::Vector3d(0.20, 0.0, -0.14);
   p.half_width = half + e.model.foot_radius - 0.015;  // the foot spheres' centres 1.5 cm inside the sides
   p.opening = 0.04;
@@ -81,18 +87,20 @@ inline bool build_exp3(const RunOptions& o, Experiment& e, std::string& error) {
   e.stance = p.stance;
   e.planned_min_height = p.stance.height;
   const double mass = 0.3 + o.payload_kg;
+  const double block_friction = 0.8;
+  const double torsional = 0.02;  // m: the feet's rubber pads (contact patch), see the comment above
   const double cz = block + 0.5 * height;  // resting on the block
   const double gx = p.object.x();          // ground frame = torso frame shifted by the home height at start
   char xml[1600];
   std::snprintf(xml, sizeof(xml),
                 "<geom name=\"block\" type=\"box\" pos=\"%.6f 0 %.6f\" size=\"0.06 0.06 %.6f\" rgba=\"0.5 0.5 0.5 1\" "
-                "contype=\"1\" conaffinity=\"3\"/>\n"
+                "contype=\"1\" conaffinity=\"3\" friction=\"%.6g 0.005 0.0001\"/>\n"
                 "<body name=\"object\" pos=\"%.6f 0 %.6f\">\n<freejoint name=\"object\"/>\n"
                 "<inertial pos=\"0 0 0\" mass=\"%.6f\" diaginertia=\"%.6g %.6g %.6g\"/>\n"
-                "<geom name=\"object\" type=\"box\" size=\"%.6f %.6f %.6f\" rgba=\"0.2 0.6 0.3 1\" friction=\"0.8 0.005 0.0001\" "
+                "<geom name=\"object\" type=\"box\" size=\"%.6f %.6f %.6f\" rgba=\"0.2 0.6 0.3 1\" friction=\"0.8 %.6g 0.0001\" "
                 "contype=\"1\" conaffinity=\"3\" condim=\"4\"/>\n</body>\n",
-                gx, 0.5 * block, 0.5 * block, gx, cz, mass, mass * (4 * half * half + height * height) / 12.0,
-                mass * (4 * half * half + height * height) / 12.0, mass * 8 * half * half / 12.0, half, half, 0.5 * height);
+                gx, 0.5 * block, 0.5 * block, block_friction, gx, cz, mass, mass * (4 * half * half + height * height) / 12.0,
+                mass * (4 * half * half + height * height) / 12.0, mass * 8 * half * half / 12.0, half, half, 0.5 * height, torsional);
   e.model.extra_worldbody = xml;
   e.has_object = true;
   e.object_body = "object";
