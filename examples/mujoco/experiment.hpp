@@ -234,7 +234,7 @@ class Runner {
       }
     }
     if (o_.paper_mode) {
-      for (auto& j : p.joints) j.trajectory.mode = TrajectoryMode::kPaper;
+      for (auto& j : p.joints) j.mode = TrajectoryMode::kPaper;
     }
     robot::RobotController<double> controller(p, reading.angle);
     if (!controller.config().ok()) {
@@ -302,17 +302,17 @@ class Runner {
       have_vel = have_prev;
       have_prev = true;
       if (violated) ++s.reference_limit_violations;
-      for (int n = 0; n < p.decimation(); ++n) {
+      for (int n = 0; n < p.decimation; ++n) {
         (void)board.read(reading);
         const auto c1 = std::chrono::steady_clock::now();
         controller.control(reading.angle, out);
         ns += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - c1).count();
-        (void)board.write(out.torque);
+        (void)board.write(out.tau);
         s.fault_bits |= out.any;
         bool tl = false;
         for (std::size_t j = 0; j < robot::kJointCount; ++j) {
           const double f = p.joints[j].gains.F;
-          const double a = std::fabs(out.torque[j]);
+          const double a = std::fabs(out.tau[j]);
           if (a > f * (1 + 1e-12)) tl = true;
           if (a >= f * (1 - 1e-9)) {
             ++sat;
@@ -406,7 +406,7 @@ class Runner {
     std::fprintf(f, "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", t, pos.x(), pos.y(), pos.z(), roll,
                  pitch, yaw, e_.planned[plan_i_].x, e_.planned[plan_i_].y, obj.x(), obj.y(), obj.z());
     for (std::size_t j = 0; j < robot::kJointCount; ++j) {
-      std::fprintf(f, ",%.6f,%.6f,%.4f", ref.current[j], world_.motor_angle(j), out.torque[j]);
+      std::fprintf(f, ",%.6f,%.6f,%.4f", ref.current[j], world_.motor_angle(j), out.tau[j]);
     }
     std::fprintf(f, "\n");
   }
