@@ -73,7 +73,7 @@ TEST(JointRange, ChooseBranchIsThePreferredElseTheNearestFeasible) {
         best = d;
       }
     }
-    if (preferred < 4 && ((mask >> preferred) & 1u) != 0) expected = preferred;
+    if (preferred < 4 && ((static_cast<unsigned>(mask) >> preferred) & 1u) != 0) expected = preferred;
     ASSERT_EQ(got, expected) << i;
     ASSERT_EQ(feasible, mask);
   }
