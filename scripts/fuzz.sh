@@ -20,10 +20,13 @@ fi
 build=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARMS_BUILD_FUZZERS=ON \
   -DARMS_BUILD_EXAMPLES=OFF -DARMS_BUILD_BENCHMARKS=OFF -DARMS_WARNINGS_AS_ERRORS=ON >/dev/null
-if (( $# > 0 )); then targets=("$@"); else
+if (( $# > 0 )); then
+  targets=("$@")
+  cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+else
   mapfile -t targets < <(cd tests/fuzz && ls fuzz_*.cpp | sed 's/\.cpp$//')
+  cmake --build "$build" -j "$(nproc)" --target arms_fuzzers  # all at once: parallel across targets
 fi
-cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 run_one() {
   local name=$1 short=${1#fuzz_}
