@@ -7,8 +7,9 @@
 //! The paper gives no masses (no CAD is available): every number in
 //! arms_mass_properties() is an ASSUMPTION, chosen so that
 //!  * the whole robot weighs about 12.5 kg (the size Table I's 10.6-20.8 Nm
-//!    joints carry with margin: standing and walking need at most about 60 % of
-//!    Table I's torques, measured in the physics model, docs/simulation.md);
+//!    joints carry with margin: in the physics model, docs/simulation.md,
+//!    standing needs at most 58 % of Table I's torques and walking 71 %, apart
+//!    from single touch-down samples);
 //!  * the centre of mass lies well inside the support triangle of Arm 1's wheel
 //!    and the two feet when the robot stands on Arms 1-3 (the torso's batteries
 //!    and electronics are taken ahead of its centre, at x_B = 0.10 m).
@@ -24,8 +25,8 @@
 //!   Arm 4   yaw:   mount frame R_z(phi1)       link: at (0, 0, shoulder) of the yaw body, R_y(phi2)
 //! @endcode
 //! so the centre of mass of a link is a fixed point of the same chain whose end
-//! point the arms' fk() computes (tests/robot check both against an independent
-//! physics engine's centre of mass).
+//! point the arms' fk() computes (examples/mujoco/tests/test_model.cpp checks
+//! centre_of_mass() against MuJoCo's, an independent physics engine, to 1e-9 m).
 #pragma once
 
 #include <array>
