@@ -50,7 +50,7 @@ void run(Input& in) {
   const double reached_tol = sizeof(Scalar) == 4 ? 2e-3 : 1e-7;  // m: FK(q) vs the target when "ok"
   const std::uint8_t what = in.byte();
   const bool from_fk = what & 0x10;  // the target is FK of angles inside the limits
-  const std::uint8_t branch = (what & 0x20) ? in.byte() % 5 : kin::kClosestBranch;
+  const auto branch = static_cast<std::uint8_t>((what & 0x20) ? in.byte() % 5 : kin::kClosestBranch);
   if ((what & 3) <= 1) {  // Arms 2 and 3
     const kin::LegArm<Scalar> arm((what & 3) == 0 ? kin::arms_arm2<Scalar>() : kin::arms_arm3<Scalar>());
     const auto& p = arm.parameters();
