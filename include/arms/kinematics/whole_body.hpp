@@ -43,18 +43,16 @@
 //! a 9x9 system, factorised incrementally); the new
 //! step takes that halving's place, and the arm keeps its rows in the later
 //! iterations. Without it a path blocked by a leg's workspace ended in kClosest
-//! for 2.4 % of reachable targets from a start 2 mm / 0.005 rad away and 10.5 %
-//! from 2 cm / 0.05 rad; with it 0.3 % and 2.0 % (tests, ARMS defaults). The
+//! for some reachable targets (docs/kinematics.md has the rates). The
 //! iterate is the warm start's nearest solution in the weighted metric, not a
 //! global optimum; the rest are paths blocked by limits the linearisation misses.
 //! Bound: at most max_iterations x 2 x (max_halvings + 1) torso_ik() calls
 //! (defaults 20 and 3: 160, about 0.1 ms) and 6 max_iterations + 3 step
 //! solves, each one 6x6 L D L^T plus at most 3 bordered rows (one 9x9 in all); a
 //! reached target takes 3 iterations from the near start, 4 from the far one (about 6
-//! torso_ik() calls; 3.0-3.2 us and 4.2-4.4 us double, 1.8-1.9 us and 2.8-3.0 us float,
-//! on the shared 2-core machine, where the previous version measured 3.4-3.5 and 4.9-5.0 us
-//! double in the same runs). The sin/cos of the torso's yaw, of the wheel heading and of
-//! Arm 1's shank are carried between calls instead of recomputed (results equal to rounding).
+//! torso_ik() calls; the measured times are in the README's speed table). The sin/cos of the
+//! torso's yaw, of the wheel heading and of Arm 1's shank are carried between calls instead of
+//! recomputed (results equal to rounding).
 #pragma once
 
 #include "arms/config.hpp"
