@@ -10,14 +10,15 @@
 # Run: cmake -DARMS_INCLUDE_DIR=<dir holding arms/> -P cmake/layers.cmake
 # Fails naming the offending header and include.
 
-set(ARMS_LAYERS qp trajectory control kinematics "sim|io" robot motion)  # "a|b": one layer
+set(ARMS_LAYERS detail qp trajectory control kinematics "sim|io" robot motion)  # "a|b": one layer
 
 # What the servo's include closure may not hold (paths under arms/): regular expressions, and the
 # exceptions (plain data the servo needs).
 set(ARMS_SERVO "robot/robot_servo.hpp")
 set(ARMS_SERVO_FORBIDDEN "^kinematics/" "^trajectory/" "^robot/robot_trajectory\\.hpp$"
     "^robot/robot_command\\.hpp$" "^robot/robot_controller\\.hpp$")
-set(ARMS_SERVO_ALLOWED "^kinematics/arm_geometry\\.hpp$" "^trajectory/joint_limits\\.hpp$")
+set(ARMS_SERVO_ALLOWED "^kinematics/arm_geometry\\.hpp$" "^kinematics/geometry_error\\.hpp$"
+                        "^kinematics/detail/joint_angles\\.hpp$" "^trajectory/joint_limits\\.hpp$")
 
 if(NOT CMAKE_SCRIPT_MODE_FILE)
   return()  # included for the list only

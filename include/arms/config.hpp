@@ -4,7 +4,7 @@
 //! house rules every header follows.
 //!
 //! ## Layers (lowest first; a header includes only its own layer or lower ones)
-//! qp < trajectory < control < kinematics < sim, io < robot < motion, then the
+//! detail < qp < trajectory < control < kinematics < sim, io < robot < motion, then the
 //! umbrella headers arms/<area>.hpp and arms/arms.hpp. The order is written
 //! down once, in cmake/layers.cmake, and checked by the `layers` test.
 //!

@@ -67,6 +67,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
@@ -91,7 +92,7 @@ template <typename Scalar>
 [[nodiscard]] StopPrediction<Scalar> predict_stop(Scalar phi, Scalar v, Scalar period, Scalar acceleration_min,
                                                   Scalar acceleration_max) noexcept {
   StopPrediction<Scalar> out;
-  if (v == Scalar(0)) {
+  if (arms::detail::exactly_equal(v, Scalar(0))) {
     out.stop_angle = phi;
     return out;
   }

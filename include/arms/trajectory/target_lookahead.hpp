@@ -127,6 +127,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
@@ -235,7 +236,7 @@ class TargetLookahead {
     const bool moving_feasibly =
         feasible_motion(delta) && feasible_motion(delta_prev) && ((delta > Scalar(0)) == (delta_prev > Scalar(0)));
     const bool stop_target =
-        delta == Scalar(0) ||
+        arms::detail::exactly_equal(delta, Scalar(0)) ||
         (!moving_feasibly && (upward ? is_safe(ref1, p, y, up_, scale) : is_safe(-ref1, -p, -y, down_, scale)));
     out.kind = stop_target ? TargetKind::kStop : TargetKind::kTrack;
 
@@ -252,9 +253,9 @@ class TargetLookahead {
       u = stop_target ? bound : std::max(u_qp, bound);
     }
     u = std::min(std::max(u, lo), hi);
-    if (u == u_qp) return out;  // step 1's candidate stands, bit for bit
+    if (arms::detail::exactly_equal(u, u_qp)) return out;  // step 1's candidate stands, bit for bit
     out.phi_ref = ref1 + u;
-    out.limited = out.phi_ref != phi_ref;
+    out.limited = !arms::detail::exactly_equal(out.phi_ref, phi_ref);
     return out;
   }
 
@@ -263,7 +264,7 @@ class TargetLookahead {
 
  private:
   [[nodiscard]] bool feasible_motion(Scalar delta) const noexcept {
-    return delta != Scalar(0) && delta >= step_min_ && delta <= step_max_;
+    return !arms::detail::exactly_equal(delta, Scalar(0)) && delta >= step_min_ && delta <= step_max_;
   }
 
   //! Upward form: does the braking path from (ref1, step p) stay at or below
