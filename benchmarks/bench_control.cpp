@@ -6,7 +6,7 @@
 //!  * `bm_psmc`: one PSMC sample, `Psmc::step` (control/psmc.hpp);
 //!  * `bm_joint`: one full joint sample per 0.5 ms period, i.e.
 //!    `JointController::update_reference` (step 1 QP + step 2 filter + the
-//!    hold) plus `decimation` = 2 `control()` calls (robot/joint_controller.hpp).
+//!    hold) plus `decimation` = 2 `control()` calls (control/joint_controller.hpp).
 //!
 //! Inputs: a realistic closed-loop stream. The realistic command stream of
 //! bench_support.hpp (mostly inside the limits, stretches that activate the

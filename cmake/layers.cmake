@@ -1,6 +1,6 @@
 # The layer order of include/arms/, written down once (lowest first), and its check.
 #
-#   qp < trajectory < control < kinematics < sim, io < robot < motion
+#   detail < qp < trajectory < control < kinematics < sim, io < robot < motion
 #
 # A header may include only headers of its own layer or a lower one; arms/config.hpp is below
 # every layer (and every header includes it), the umbrella headers arms/<area>.hpp and

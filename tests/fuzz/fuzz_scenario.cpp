@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Fuzz target: the scenario CSV reader (motion/scenario.hpp), from text and from a stream, on
+// Fuzz target: the scenario CSV reader (motion/scenario_csv.hpp), from text and from a stream, on
 // any bytes. The promise checked: no crash, no undefined behaviour, no exception; an error names
 // a line; a scenario that reads back is written (to_csv) and reads back the same, and the stream
 // reader agrees with the text reader.

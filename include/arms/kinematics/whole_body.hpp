@@ -64,6 +64,7 @@
 #include <limits>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include "arms/detail/exact_compare.hpp"

@@ -43,7 +43,6 @@
 
 #include <Eigen/Core>
 
-#include "arms/robot/arms_geometry.hpp"
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/whole_body.hpp"
 #include "arms/motion/keyframe_builder.hpp"

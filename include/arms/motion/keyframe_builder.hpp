@@ -20,7 +20,6 @@
 
 #include <Eigen/Core>
 
-#include "arms/robot/arms_geometry.hpp"
 #include "arms/kinematics/detail/joint_angles.hpp"
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/leg_arm.hpp"
@@ -28,6 +27,7 @@
 #include "arms/kinematics/wheel_arm.hpp"
 #include "arms/kinematics/whole_body.hpp"
 #include "arms/motion/scenario.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/robot_command.hpp"
 #include "arms/robot/tricycle.hpp"
 

@@ -74,9 +74,9 @@
 #include <Eigen/Core>
 
 #include "arms/detail/exact_compare.hpp"
-#include "arms/robot/arms_geometry.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
 #include "arms/motion/scenario.hpp"
+#include "arms/robot/arms_geometry.hpp"
 #include "arms/robot/robot_command.hpp"
 
 namespace arms::motion {
