@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 #include <fstream>
 #include <ios>
@@ -184,6 +185,23 @@ TEST(ScenarioParser, ReadErrorsAreStatusesNeverExceptions) {
   EXPECT_TRUE(arms::motion::parse_scenario(good, s).ok());
   EXPECT_EQ(s.size(), 1u);
   EXPECT_EQ(good.exceptions(), std::ios_base::badbit);
+}
+
+// The stream reader reads the same bytes as the text reader: leading white space the line trimming
+// does not remove (\v, \f, \n before a comment or the header) must reach the text parser unchanged
+// (libstdc++ skipped it in `in >> &buffer`; found by fuzz_scenario).
+TEST(ScenarioParser, StreamAndTextReadersAgreeOnLeadingWhiteSpace) {
+  for (const char* lead : {"\v", "\f", "\n", " ", "\t", "\v# c\n", "\f\n\v"}) {
+    const std::string text = std::string(lead) + "# seed\n" + kHeader + row(0) + row(1);
+    Scenario from_text, from_stream;
+    const auto rt = arms::motion::parse_scenario(std::string_view(text), from_text);
+    std::istringstream in(text);
+    const auto rs = arms::motion::parse_scenario(in, from_stream);
+    EXPECT_EQ(rt.ok(), rs.ok()) << "lead " << static_cast<int>(lead[0]);
+    EXPECT_EQ(rt.status, rs.status);
+    EXPECT_EQ(rt.line, rs.line);
+    EXPECT_TRUE(from_text == from_stream);
+  }
 }
 
 TEST(ScenarioParser, EveryStatusHasADistinctName) {

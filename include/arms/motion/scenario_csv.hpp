@@ -231,7 +231,12 @@ inline void append_number(std::string& out, double value) {
   const std::ios_base::iostate mask = in.exceptions();
   in.exceptions(std::ios_base::goodbit);  // cannot throw: nothing is in the mask
   std::stringbuf sink;
-  in >> &sink;  // to the end of the input; keeps what was delivered before a failure
+  // To the end of the input; keeps what was delivered before a failure. Without skipws: libstdc++'s
+  // extraction into a streambuf skips leading white space (a leading \v or \f would then be read
+  // differently from the text overload, which keeps it).
+  const std::ios_base::fmtflags flags = in.flags();
+  in >> std::noskipws >> &sink;
+  in.flags(flags);
   // The end of the input sets eofbit (and failbit when it was empty); failbit without eofbit is a read
   // error (the copy caught an exception, or the stream had failed before: a file that did not open).
   const bool read_error = in.bad() || (in.fail() && !in.eof());
