@@ -67,16 +67,21 @@ function(expect_success)
   endif()
 endfunction()
 
-# expect_error(<regex>...): exit status 2 and every regex found in stderr.
-function(expect_error)
-  if(NOT rc STREQUAL "2")
-    fail("expected exit status 2")
+# expect_status(<code> <regex>...): that exit status and every regex found in stderr.
+function(expect_status code)
+  if(NOT rc STREQUAL "${code}")
+    fail("expected exit status ${code}")
   endif()
   foreach(regex IN LISTS ARGN)
     if(NOT err MATCHES "${regex}")
       fail("stderr does not match \"${regex}\"")
     endif()
   endforeach()
+endfunction()
+
+# expect_error(<regex>...): exit status 2 (bad input) and every regex found in stderr.
+function(expect_error)
+  expect_status(2 ${ARGN})
 endfunction()
 
 # field(<out> <row> <column>): one field of output row <row> (0-based, after the header).

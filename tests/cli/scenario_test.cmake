@@ -4,18 +4,6 @@
 # (Every generator's output re-read by --check: examples/scenario/scenario_test.cmake.)
 include(${CMAKE_CURRENT_LIST_DIR}/replay_common.cmake)
 
-# expect_status(<code> <regex>...): that exit status and every regex found in stderr.
-function(expect_status code)
-  if(NOT rc STREQUAL "${code}")
-    fail("expected exit status ${code}")
-  endif()
-  foreach(regex IN LISTS ARGN)
-    if(NOT err MATCHES "${regex}")
-      fail("stderr does not match \"${regex}\"")
-    endif()
-  endforeach()
-endfunction()
-
 if(CASE STREQUAL "missing_name")
   replay()
   expect_error("^arms_scenario: missing NAME" "usage: arms_scenario NAME")
