@@ -101,3 +101,16 @@ template <typename Scalar>
 }
 
 }  // namespace arms::fuzz
+
+//! Defines LLVMFuzzerTestOneInput for a harness `template <typename Scalar> void run(Input&)`: the
+//! first byte picks the scalar type (odd: float, even: double), the rest feeds run<Scalar>.
+#define ARMS_FUZZ_FLOAT_OR_DOUBLE(run)                                                \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+    ::arms::fuzz::Input in(data, size);                                               \
+    if (in.byte() & 1) {                                                              \
+      run<float>(in);                                                                 \
+    } else {                                                                          \
+      run<double>(in);                                                                \
+    }                                                                                 \
+    return 0;                                                                         \
+  }

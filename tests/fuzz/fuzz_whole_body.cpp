@@ -84,12 +84,4 @@ void run(Input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  Input in(data, size);
-  if (in.byte() & 1) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+ARMS_FUZZ_FLOAT_OR_DOUBLE(run)
