@@ -12,6 +12,9 @@ option(ARMS_INSTALL "Install the headers and the CMake package (off when arms_co
        consumer's own cmake --install does not install them)" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; needs ARMS_BUILD_TESTS)" OFF)
+set(ARMS_BUILD_PYTHON AUTO CACHE STRING "Build the Python module arms_control (bindings/python): AUTO (when pybind11 and
+    the Python headers are found), ON, OFF; never with ARMS_SANITIZE")
+set_property(CACHE ARMS_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 set(ARMS_SANITIZE "" CACHE STRING "Sanitizers for the project's own targets, e.g. address,undefined")
 
 if(ARMS_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -65,4 +68,7 @@ if(ARMS_BUILD_EXAMPLES)
 endif()
 if(ARMS_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(NOT ARMS_BUILD_PYTHON STREQUAL "OFF")
+  add_subdirectory(bindings/python)
 endif()
