@@ -199,7 +199,7 @@ void bind_joint_controller(py::module_& m) {
                        const Gains& gains, int decimation, arms::ReferenceHold hold) {
              return Config{limits, trajectory, gains, decimation, hold};
            }),
-           py::arg("limits"), py::arg("trajectory") = arms::TrajectorySettings<double>{}, py::arg("gains"),
+           py::arg("limits"), py::arg("trajectory"), py::arg("gains"),
            py::arg("decimation") = 2, py::arg("hold") = arms::ReferenceHold::kLinear)
       .def_readwrite("limits", &Config::limits)
       .def_readwrite("trajectory", &Config::trajectory)
