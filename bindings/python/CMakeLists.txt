@@ -48,13 +48,17 @@ add_custom_command(TARGET arms_control_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/arms_control.pyi ${ARMS_PYTHON_DIR}/arms_control.pyi)
 
 if(ARMS_BUILD_TESTS)
-  set(arms_replay_env "")
+  # The C++ tools the tests compare with (skipped where they are not built).
+  set(arms_tools_env "")
   if(TARGET arms_replay)
-    set(arms_replay_env "ARMS_REPLAY=$<TARGET_FILE:arms_replay>")
+    list(APPEND arms_tools_env "ARMS_REPLAY=$<TARGET_FILE:arms_replay>")
+  endif()
+  if(TARGET exp1_joint_control)
+    list(APPEND arms_tools_env "ARMS_EXP1=$<TARGET_FILE:exp1_joint_control>")
   endif()
   add_test(NAME python.pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${ARMS_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;${arms_replay_env}"
+    ENVIRONMENT "PYTHONPATH=${ARMS_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;${arms_tools_env}"
     TIMEOUT 300)
 endif()

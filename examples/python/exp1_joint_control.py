@@ -12,6 +12,7 @@ is removed; 15-25 s a sine 0.6 cos(2 pi t) inside all limits. The plant is not t
 model (inertia 0.03 instead of 0.025 kg m^2, friction, a leg weight). The figure needs Debian's
 matplotlib (python3-matplotlib); the numbers need only numpy.
 """
+import math
 import os
 import sys
 
@@ -42,7 +43,10 @@ def command(t):
                np.full_like(t, -2.2), np.full_like(t, 0.4), np.maximum(-2.0, 0.4 - 20.0 * (t - 4.2)),
                -2.0 + 2.0 * smoothstep((t - 5.2) / 0.6), np.zeros_like(t), np.full_like(t, CONTACT),
                CONTACT + (0.6 - CONTACT) * smoothstep(t - 13.0), np.full_like(t, 0.6)]
-    return np.select(conditions, choices, default=0.6 * np.cos(2.0 * np.pi * (t - 15.0)))
+    # math.cos (the C library's, as the C++ example) rather than numpy's vectorised cos, which may
+    # differ by an ulp: the two examples then agree bit for bit.
+    sine = 0.6 * np.array([math.cos(x) for x in 2.0 * np.pi * (t - 15.0)])
+    return np.select(conditions, choices, default=sine)
 
 
 def setup():

@@ -19,3 +19,19 @@ def test_exp1_example_keeps_the_limits():
     assert np.abs(out["tau_c"]).max() == config.limits.torque_max  # it does saturate (contact, steps)
     sine = d["t"] >= 16.0
     assert np.sqrt(np.mean((d["theta"] - d["theta_ref"])[sine] ** 2)) < 5e-3  # tracked to a few mrad
+
+
+def test_exp1_example_equals_the_cpp_example_bit_for_bit(tmp_path):
+    import subprocess
+
+    import pytest
+
+    exe = os.environ.get("ARMS_EXP1")
+    if not exe or not os.path.exists(exe):
+        pytest.skip("exp1_joint_control not built (ARMS_EXP1 unset)")
+    subprocess.run([exe, "--no-plot", "--output-dir", str(tmp_path)], check=True, stdout=subprocess.DEVNULL)
+    cpp = np.genfromtxt(tmp_path / "exp1_joint_control.csv", delimiter=",", names=True)
+    _, d, out = exp1.run()
+    for key in ("cmd", "theta_ref", "theta", "tau"):
+        assert np.array_equal(d[key], cpp[key]), key
+    assert np.array_equal(out["proxy"], cpp["proxy"])
