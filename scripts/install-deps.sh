@@ -4,7 +4,8 @@
 # Usage: scripts/install-deps.sh [extra-package ...]
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-          libmujoco-dev libqhull-dev libosmesa6-dev "$@")
+          libmujoco-dev libqhull-dev libosmesa6-dev python3-dev pybind11-dev python3-pybind11 python3-numpy
+          python3-pytest "$@")
 # What each package is for (printed for the missing ones).
 why() {
   case $1 in
@@ -16,6 +17,10 @@ why() {
     python3-matplotlib) echo "the figures (Debian's matplotlib brings a few dozen packages with it)" ;;
     libmujoco-dev|libqhull-dev|libosmesa6-dev) echo "the physics simulation (MuJoCo)" ;;
     clang) echo "the fuzz targets (libFuzzer)" ;;
+    python3-dev) echo "the Python module arms_control: the interpreter's headers" ;;
+    pybind11-dev|python3-pybind11) echo "the Python module arms_control: the C++/Python binding (pybind11 2.10)" ;;
+    python3-numpy) echo "the Python module arms_control: arrays in and out" ;;
+    python3-pytest) echo "the Python module's tests (run by CTest)" ;;
     *) echo "requested" ;;
   esac
 }

@@ -62,3 +62,8 @@ if(ARMS_BUILD_TESTS)
     ENVIRONMENT "PYTHONPATH=${ARMS_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;${arms_tools_env}"
     TIMEOUT 300)
 endif()
+
+# The C++ side of the speed comparison (benchmarks/bench_run.py); built only on request:
+# cmake --build build --target arms_python_replay_loop
+add_executable(arms_python_replay_loop EXCLUDE_FROM_ALL benchmarks/replay_loop.cpp)
+target_link_libraries(arms_python_replay_loop PRIVATE arms::control arms_project_options)

@@ -120,14 +120,16 @@ void bind_psmc(py::module_& m) {
             std::uint8_t* o_status = status.mutable_data();
             {
               py::gil_scoped_release release;
+              Psmc psmc = self;  // a local copy the output pointers cannot alias (see trajectory.cpp)
               for (std::size_t k = 0; k < n; ++k) {
-                const PsmcSample s = self.step(th[k], r[k]);
+                const PsmcSample s = psmc.step(th[k], r[k]);
                 o_tau[k] = s.tau;
                 o_proxy[k] = s.proxy;
                 o_sigma[k] = s.sigma;
                 o_sat[k] = s.saturated;
                 o_status[k] = static_cast<std::uint8_t>(s.status);
               }
+              self = psmc;
             }
             py::dict out;
             out["tau"] = tau;
@@ -278,9 +280,13 @@ void bind_joint_controller(py::module_& m) {
             std::uint8_t* o_pstatus = psmc_status.mutable_data();
             {
               py::gil_scoped_release release;
+              Controller joint = self;  // local copies the output pointers cannot alias (see trajectory.cpp)
+              std::optional<Plant> local_plant;
+              if (plant != nullptr) local_plant = *plant;
+              Plant* const sim = local_plant ? &*local_plant : nullptr;
               for (std::size_t k = 0; k < n; ++k) {
-                if (w != nullptr) plant->set_wall(w[k]);
-                const arms::TrajectorySample<double> s = self.update_reference(in[k]);
+                if (w != nullptr) sim->set_wall(w[k]);
+                const arms::TrajectorySample<double> s = joint.update_reference(in[k]);
                 o[0][k] = s.theta_ref;
                 o[1][k] = s.phi_ref;
                 o[2][k] = s.velocity;
@@ -293,10 +299,10 @@ void bind_joint_controller(py::module_& m) {
                 PsmcSample out{};
                 double angle = 0.0;
                 for (std::size_t i = 0; i < N; ++i) {
-                  angle = plant != nullptr ? plant->angle() : (theta_per_row ? th[k] : th[k * N + i]);
-                  o[9][k * N + i] = self.held_reference();
-                  out = self.control(angle);
-                  if (plant != nullptr) plant->step(out.tau);
+                  angle = sim != nullptr ? sim->angle() : (theta_per_row ? th[k] : th[k * N + i]);
+                  o[9][k * N + i] = joint.held_reference();
+                  out = joint.control(angle);
+                  if (sim != nullptr) sim->step(out.tau);
                   o[7][k * N + i] = out.tau;
                   o[8][k * N + i] = angle;
                   any_saturated = any_saturated || out.saturated;
@@ -307,6 +313,8 @@ void bind_joint_controller(py::module_& m) {
                 o_sat[k] = any_saturated;
                 o_pstatus[k] = static_cast<std::uint8_t>(out.status);
               }
+              self = joint;
+              if (plant != nullptr) *plant = *local_plant;
             }
             py::dict d;
             d["theta_ref"] = theta_ref;

@@ -94,8 +94,11 @@ void bind_modifier(py::module_& m, const char* name, const char* sample_name) {
             std::uint8_t* o_status = status.mutable_data();
             {
               py::gil_scoped_release release;
+              // A local copy: the output pointers cannot alias it, so its state stays in registers
+              // (through `self` every store to an output array would force a reload).
+              Modifier joint = self;
               for (std::size_t k = 0; k < n; ++k) {
-                const Sample s = self.step(in[k]);
+                const Sample s = joint.step(in[k]);
                 o_theta[k] = s.theta_ref;
                 o_phi[k] = s.phi_ref;
                 o_vel[k] = s.velocity;
@@ -105,6 +108,7 @@ void bind_modifier(py::module_& m, const char* name, const char* sample_name) {
                 o_brk[k] = s.braking;
                 o_status[k] = static_cast<std::uint8_t>(s.status);
               }
+              self = joint;
             }
             py::dict out;
             out["theta_ref"] = theta_ref;
