@@ -37,7 +37,7 @@ message(STATUS "arms_control Python module: built for ${Python3_EXECUTABLE} (pyb
 set(ARMS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 # NO_EXTRAS: no link-time optimisation (it doubled the link time for nothing measurable here).
 pybind11_add_module(arms_control_python MODULE NO_EXTRAS
-  src/module.cpp src/enums.cpp src/joints.cpp src/trajectory.cpp src/control.cpp src/kinematics.cpp)
+  src/module.cpp src/enums.cpp src/joints.cpp src/trajectory.cpp src/control.cpp src/kinematics.cpp src/robot.cpp)
 target_link_libraries(arms_control_python PRIVATE arms::control arms_project_options)
 set_target_properties(arms_control_python PROPERTIES
   OUTPUT_NAME arms_control

@@ -341,3 +341,40 @@ def ik(arm: int, target: ArrayLike, current: Optional[ArrayLike] = None, branch:
     heading_error (rad, arm 1)."""
 def jacobian(arm: int, q: ArrayLike) -> np.ndarray:
     """Arm 1 (4, 3); arms 2, 3 (3, 3); arm 4 (6, 2): tip m/rad then angular velocity rad/rad."""
+
+SCENARIO_COLUMNS: List[str]  # t, a1x, a1y, a1z, a1h, a2x ... a4z, wheel_rate
+
+class Scenario:
+    """Keyframes: t (s) and 14 channels a1x a1y a1z (m) a1h (rad) a2x..a4z (m) wheel_rate (rad/s)."""
+    @staticmethod
+    def from_array(keyframes: ArrayLike) -> Scenario:
+        """(n, 15) array; ValueError naming the keyframe and field."""
+    def keyframes(self) -> np.ndarray: ...
+    def to_csv(self) -> str: ...
+    def __len__(self) -> int: ...
+    @property
+    def start_time(self) -> float: ...
+    @property
+    def end_time(self) -> float: ...
+
+def read_scenario(text: str) -> Scenario:
+    """Scenario CSV text; ValueError naming the line and field of bad input."""
+def read_scenario_file(path: str) -> Scenario: ...
+
+class ScenarioSampler:
+    def __init__(self, scenario: Scenario, initial_wheel_angle: float = 0.0, project_arm4: bool = True) -> None: ...
+    def sample(self, t: ArrayLike) -> Arrays:
+        """Keys: command (n, 14): a1x a1y a1z (m) a1h (rad) a2x..a4z (m) wheel_angle (rad); wheel_rate (n,) rad/s."""
+    @property
+    def start_time(self) -> float: ...
+    @property
+    def end_time(self) -> float: ...
+
+class RobotController:
+    """The 12-motor ARMS controller with the library's defaults. ValueError for non-finite start angles."""
+    def __init__(self, measured: ArrayLike) -> None:
+        """measured: 12 encoder angles, rad, in the order of joints()."""
+    def update(self, command: ArrayLike) -> Arrays:
+        """Every T: a command (14,) -> current, previous (12,) rad and faults (12,) uint32."""
+    def control(self, measured: ArrayLike) -> Arrays:
+        """Every Tc: 12 angles (rad) -> tau (12,) Nm, reference (12,) rad, faults (12,), any (int)."""

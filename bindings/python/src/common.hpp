@@ -22,6 +22,7 @@ void bind_joints(py::module_& m);      // joints.cpp: JointLimits, TrajectorySet
 void bind_trajectory(py::module_& m);  // trajectory.cpp: JointTrajectoryModifier (double, float), solve_rate_qp
 void bind_control(py::module_& m);     // control.cpp: PsmcGains, Psmc, tune_psmc, JointController, JointPlant
 void bind_kinematics(py::module_& m);  // kinematics.cpp: per-arm fk/ik/jacobian over arrays
+void bind_robot(py::module_& m);       // robot.cpp: scenario reader and sampler, RobotController
 
 //! Raises ValueError with the library's text for `error` (to_string) when it is not kNone:
 //! the constructors call it before building anything, so no half-built object reaches Python.

@@ -17,4 +17,5 @@ PYBIND11_MODULE(arms_control, m) {
   arms_python::bind_trajectory(m);
   arms_python::bind_control(m);
   arms_python::bind_kinematics(m);
+  arms_python::bind_robot(m);
 }
