@@ -378,3 +378,14 @@ class RobotController:
         """Every T: a command (14,) -> current, previous (12,) rad and faults (12,) uint32."""
     def control(self, measured: ArrayLike) -> Arrays:
         """Every Tc: 12 angles (rad) -> tau (12,) Nm, reference (12,) rad, faults (12,), any (int)."""
+
+def end_effector(pose: ArrayLike, q4: ArrayLike) -> Tuple[np.ndarray, np.ndarray]:
+    """Arm 4's end-effector (ground frame) for the torso pose (6,: x, y, height m; yaw, pitch, roll rad)
+    and theta41, theta42 (rad): (position (3,) m, unit pointing (3,))."""
+def torso_ik(pose: ArrayLike, contacts: ArrayLike, current: ArrayLike) -> Arrays:
+    """Whole body, direct. contacts (10,): wheel contact x, y, z (m), wheel heading (rad), foot2, foot3 (m);
+    current (11,) rad. Keys: q (11,), arm_status (3,), status, singular, contact_error, heading_error."""
+def whole_body_solve(contacts: ArrayLike, position: ArrayLike, pointing: ArrayLike, start_pose: ArrayLike,
+                     start_q: ArrayLike) -> Arrays:
+    """Whole body, inverse (releases the GIL). Keys: pose (6,), q (11,), status (int), status_text,
+    position_error (m), pointing_error (rad), contact_error (m), heading_error (rad), iterations."""

@@ -21,6 +21,7 @@
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
 #include "arms/kinematics/wheel_arm.hpp"
+#include "arms/kinematics/whole_body.hpp"
 #include "arms/robot/arms_geometry.hpp"
 #include "common.hpp"
 
@@ -185,6 +186,104 @@ py::array_t<double> jacobian(int arm, const DoubleArray& q) {
   return py::cast(Eigen::MatrixXd(j));
 }
 
+
+// ---------------------------------------------------------------------------
+// Whole body (ARMS geometry, default settings). Layouts:
+//   pose (6,): x, y, height (m), yaw, pitch, roll (rad), ground frame, R = R_z(yaw) R_y(pitch) R_x(roll)
+//   contacts (10,): wheel contact x, y, z (m), wheel heading on the ground (rad), foot2 x, y, z, foot3 x, y, z (m)
+//   q (11,): theta11 ... theta42, rad (the order of joints() without the wheel)
+
+using WholeBody = kin::WholeBody<double>;
+
+const WholeBody& whole_body() {
+  static const WholeBody body(arms::robot::arms_whole_body<double>());
+  return body;
+}
+
+const double* fixed(const DoubleArray& a, py::ssize_t n, const char* name) {
+  if (a.ndim() != 1 || a.shape(0) != n) {
+    throw py::value_error(std::string(name) + " must have shape (" + std::to_string(n) + ",)");
+  }
+  return a.data();
+}
+
+kin::TorsoPose<double> pose_from(const DoubleArray& a) {
+  const double* v = fixed(a, 6, "pose");
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+kin::GroundContacts<double> contacts_from(const DoubleArray& a) {
+  const double* v = fixed(a, 10, "contacts");
+  kin::GroundContacts<double> c;
+  c.wheel = Eigen::Vector3d(v[0], v[1], v[2]);
+  c.wheel_heading = v[3];
+  c.foot2 = Eigen::Vector3d(v[4], v[5], v[6]);
+  c.foot3 = Eigen::Vector3d(v[7], v[8], v[9]);
+  return c;
+}
+
+WholeBody::Joints joints_from(const DoubleArray& a) {
+  const double* v = fixed(a, kin::kArmJointCount, "q");
+  WholeBody::Joints q;
+  for (int j = 0; j < kin::kArmJointCount; ++j) q[j] = v[j];
+  return q;
+}
+
+py::array_t<double> vector(const double* v, std::size_t n) {
+  py::array_t<double> out(static_cast<py::ssize_t>(n));
+  for (std::size_t i = 0; i < n; ++i) out.mutable_data()[i] = v[i];
+  return out;
+}
+
+py::tuple end_effector(const DoubleArray& pose, const DoubleArray& q4) {
+  const double* q = fixed(q4, 2, "q4");
+  const WholeBody::EndEffector e = whole_body().end_effector(pose_from(pose), Eigen::Vector2d(q[0], q[1]));
+  return py::make_tuple(vector(e.position.data(), 3), vector(e.pointing.data(), 3));
+}
+
+py::dict torso_ik(const DoubleArray& pose, const DoubleArray& contacts, const DoubleArray& current) {
+  const WholeBody::Posture r = whole_body().torso_ik(pose_from(pose), contacts_from(contacts), joints_from(current));
+  py::dict out;
+  out["q"] = vector(r.q.data(), kin::kArmJointCount);
+  py::array_t<std::uint8_t> arm_status(3);
+  for (std::size_t i = 0; i < 3; ++i) arm_status.mutable_data()[i] = static_cast<std::uint8_t>(r.arm_status[i]);
+  out["arm_status"] = arm_status;
+  out["status"] = r.status;
+  out["singular"] = r.singular;
+  out["contact_error"] = r.contact_error;
+  out["heading_error"] = r.heading_error;
+  return out;
+}
+
+py::dict whole_body_solve(const DoubleArray& contacts, const DoubleArray& position, const DoubleArray& pointing,
+                          const DoubleArray& start_pose, const DoubleArray& start_q) {
+  kin::EndEffectorTarget<double> target;
+  const double* p = fixed(position, 3, "position");
+  const double* d = fixed(pointing, 3, "pointing");
+  target.position = Eigen::Vector3d(p[0], p[1], p[2]);
+  target.pointing = Eigen::Vector3d(d[0], d[1], d[2]);
+  const kin::GroundContacts<double> c = contacts_from(contacts);
+  const kin::TorsoPose<double> start = pose_from(start_pose);
+  const WholeBody::Joints q0 = joints_from(start_q);
+  WholeBody::Result r;
+  {
+    py::gil_scoped_release release;
+    r = whole_body().solve(c, target, start, q0);
+  }
+  py::dict out;
+  const double pose[6] = {r.pose.x, r.pose.y, r.pose.height, r.pose.yaw, r.pose.pitch, r.pose.roll};
+  out["pose"] = vector(pose, 6);
+  out["q"] = vector(r.q.data(), kin::kArmJointCount);
+  out["status"] = static_cast<int>(r.status);
+  out["status_text"] = kin::to_string(r.status);
+  out["position_error"] = r.position_error;
+  out["pointing_error"] = r.pointing_error;
+  out["contact_error"] = r.contact_error;
+  out["heading_error"] = r.heading_error;
+  out["iterations"] = static_cast<int>(r.iterations);
+  return out;
+}
+
 }  // namespace
 
 void bind_kinematics(py::module_& m) {
@@ -201,6 +300,21 @@ void bind_kinematics(py::module_& m) {
   m.def("jacobian", &jacobian, py::arg("arm"), py::arg("q"),
         "The analytic Jacobian at q (rad): arm 1 (4, 3) (centre m/rad, heading rad/rad); arms 2, 3 (3, 3) m/rad; "
         "arm 4 (6, 2) (tip m/rad, then angular velocity rad/rad).");
+  m.def("end_effector", &end_effector, py::arg("pose"), py::arg("q4"),
+        "Arm 4's end-effector in the ground frame for the torso pose (6,: x, y, height m; yaw, pitch, roll rad; "
+        "R = Rz(yaw) Ry(pitch) Rx(roll)) and theta41, theta42 (rad): (position (3,) m, unit pointing (3,)).");
+  m.def("torso_ik", &torso_ik, py::arg("pose"), py::arg("contacts"), py::arg("current"),
+        "Whole body, direct: the angles of Arms 1-3 (theta11..theta42, (11,), rad; Arm 4's copied from current) "
+        "that keep the ground contacts (10,: wheel contact x, y, z m, wheel heading on the ground rad, foot2 "
+        "x, y, z, foot3 x, y, z m) with the torso at pose (6,). Returns q, arm_status (3, IkStatus values), "
+        "status, singular, contact_error (m), heading_error (rad).");
+  m.def("whole_body_solve", &whole_body_solve, py::arg("contacts"), py::arg("position"), py::arg("pointing"),
+        py::arg("start_pose"), py::arg("start_q"),
+        "Whole body, inverse: a torso pose and all 11 angles that put Arm 4's end-effector at position (m) "
+        "pointing along pointing while Arms 1-3 keep the contacts, from the warm start (start_pose, start_q). "
+        "Returns pose (6,), q (11,), status (0 ok, 1 closest, 2 contacts_unreachable, 3 invalid_input), "
+        "status_text, position_error (m), pointing_error (rad), contact_error (m), heading_error (rad), "
+        "iterations. Releases the GIL.");
 }
 
 }  // namespace arms_python

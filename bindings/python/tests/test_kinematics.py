@@ -70,3 +70,67 @@ def test_shapes_are_checked():
         ac.fk(5, np.zeros(3))
     with pytest.raises(ValueError):
         ac.ik(4, np.zeros(3), branch=7)
+
+
+def rotation(yaw, pitch, roll):
+    """R_z(yaw) R_y(pitch) R_x(roll), written out in numpy."""
+    cy, sy, cp, sp, cr, sr = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch), np.cos(roll), np.sin(roll)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    return rz @ ry @ rx
+
+
+def random_pose(rng):
+    return np.array([rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0.2, 0.4), rng.uniform(-3, 3),
+                     rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2)])
+
+
+def test_end_effector_is_arm4_fk_moved_by_the_torso_pose(rng):
+    for _ in range(50 * SCALE):
+        pose, q4 = random_pose(rng), random_q(rng, 4, 1)[0]
+        position, pointing = ac.end_effector(pose, q4)
+        expected = pose[:3] + rotation(*pose[3:]) @ ac.fk(4, q4)
+        assert np.allclose(position, expected, rtol=0, atol=1e-12)
+        assert abs(np.linalg.norm(pointing) - 1.0) < 1e-12
+
+
+def test_torso_ik_puts_the_feet_on_their_contacts(rng):
+    done = 0
+    for _ in range(50 * SCALE):
+        pose = random_pose(rng)
+        q = np.concatenate([random_q(rng, arm, 1)[0] for arm in (1, 2, 3, 4)])
+        r, t = rotation(*pose[3:]), pose[:3]
+        foot2 = t + r @ ac.fk(2, q[3:6])
+        foot3 = t + r @ ac.fk(3, q[6:9])
+        contacts = np.concatenate([[0.0, 0.0, 0.0, 0.0], foot2, foot3])  # the wheel's contact: whatever
+        sol = ac.torso_ik(pose, contacts, q)
+        assert np.all(np.isfinite(sol["q"]))
+        assert np.array_equal(sol["q"][9:], q[9:])  # Arm 4 passed through
+        for arm, foot, cols in ((2, foot2, slice(3, 6)), (3, foot3, slice(6, 9))):
+            if sol["arm_status"][arm - 1] == int(ac.IkStatus.Ok):
+                done += 1
+                assert np.allclose(t + r @ ac.fk(arm, sol["q"][cols]), foot, rtol=0, atol=1e-9)
+    assert done >= 80
+
+
+def test_whole_body_solve_reaches_a_reachable_pose(rng):
+    for _ in range(10 * SCALE):
+        pose = random_pose(rng)
+        q = np.concatenate([random_q(rng, arm, 1, margin=0.3)[0] for arm in (1, 2, 3, 4)])
+        r, t = rotation(*pose[3:]), pose[:3]
+        contacts = np.concatenate([[0.0, 0.0, 0.0, 0.0], t + r @ ac.fk(2, q[3:6]), t + r @ ac.fk(3, q[6:9])])
+        start = ac.torso_ik(pose, contacts, q)
+        # The wheel's contact here is not one the wheel reaches (that needs its rolling direction,
+        # which the module does not expose), so most solves end "closest" or
+        # "contacts_unreachable"; the check: finite answers always, the end-effector (numpy, from
+        # fk) wherever "ok" is claimed.
+        q4 = q[9:] + rng.uniform(-0.05, 0.05, 2)
+        position = t + r @ ac.fk(4, q4)
+        _, pointing = ac.end_effector(pose, q4)
+        sol = ac.whole_body_solve(contacts, position, pointing, pose, start["q"])
+        assert np.all(np.isfinite(sol["q"])) and np.all(np.isfinite(sol["pose"]))
+        assert sol["status_text"] != "invalid_input"
+        if sol["status_text"] == "ok":
+            rs, ts = rotation(*sol["pose"][3:]), sol["pose"][:3]
+            assert np.allclose(ts + rs @ ac.fk(4, sol["q"][9:]), position, rtol=0, atol=1e-8)
