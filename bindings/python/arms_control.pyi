@@ -389,3 +389,9 @@ def whole_body_solve(contacts: ArrayLike, position: ArrayLike, pointing: ArrayLi
                      start_q: ArrayLike) -> Arrays:
     """Whole body, inverse (releases the GIL). Keys: pose (6,), q (11,), status (int), status_text,
     position_error (m), pointing_error (rad), contact_error (m), heading_error (rad), iterations."""
+
+class PsmcSampleFloat(PsmcSample): ...
+
+class PsmcFloat(Psmc):
+    """The same in float32 (the gains converted; run() takes and returns float32 arrays)."""
+    def step(self, theta: float, reference: float) -> PsmcSampleFloat: ...

@@ -24,8 +24,6 @@ namespace arms_python {
 namespace {
 
 using Gains = arms::PsmcGains<double>;
-using Psmc = arms::Psmc<double>;
-using PsmcSample = arms::PsmcSample<double>;
 using Config = arms::JointControllerConfig<double>;
 using Controller = arms::JointController<double>;
 using PlantParams = arms::sim::JointPlantParams<double>;
@@ -44,6 +42,95 @@ void raise_if_invalid_config(const Config& c) {
     text += std::string(": ") + arms::to_string(c.applied_gains().validate(c.controller_period()));
   }
   throw py::value_error(text);
+}
+
+template <typename S>
+void bind_psmc_class(py::module_& m, const char* name, const char* sample_name) {
+  using Psmc = arms::Psmc<S>;
+  using PsmcSample = arms::PsmcSample<S>;
+  using Array = py::array_t<S, py::array::c_style | py::array::forcecast>;
+  const char* scalar = sizeof(S) == 4 ? "float32" : "float64";
+  py::class_<PsmcSample>(m, sample_name, "One PSMC sample.")
+      .def_readonly("tau", &PsmcSample::tau, "torque command, Nm, |tau| <= F")
+      .def_readonly("proxy", &PsmcSample::proxy, "proxy angle p[k], rad")
+      .def_readonly("sigma", &PsmcSample::sigma, "switching function at p[k], rad")
+      .def_readonly("status", &PsmcSample::status, "PsmcStatus")
+      .def_readonly("saturated", &PsmcSample::saturated, "the torque was clamped to +-F")
+      .def("__repr__", [sample_name](const PsmcSample& s) {
+        return std::string(sample_name) + "(tau=" + num(static_cast<double>(s.tau)) +
+               ", proxy=" + num(static_cast<double>(s.proxy)) + ", status=" + arms::to_string(s.status) + ")";
+      });
+
+  py::class_<Psmc>(m, name,
+                   (std::string("Discrete proxy-based sliding mode control of one joint (eq. (4)), ") + scalar +
+                    ". |tau| <= F and finite for any input. Raises ValueError (the library's text) for invalid gains "
+                    "or period.\nNot thread-safe: one object per thread (run() releases the GIL).")
+                       .c_str())
+      .def(py::init([](const Gains& gains, double period, double measured_angle) {
+             const arms::PsmcGains<S> g = gains.template cast<S>();
+             const S tc = static_cast<S>(period);
+             raise_if_invalid(g.validate(tc), "invalid PSMC gains or period");
+             return Psmc(g, tc, static_cast<S>(measured_angle));
+           }),
+           py::arg("gains"), py::arg("period") = 0.00025, py::arg("measured_angle") = 0.0,
+           "gains: PsmcGains; period: Tc, s; measured_angle: theta at start, rad (bumpless).")
+      .def("step", &Psmc::step, py::arg("theta"), py::arg("reference"),
+           "One control sample: measured angle theta[k] (rad) and reference (rad) in, PsmcSample out.")
+      .def(
+          "run",
+          [](Psmc& self, const Array& theta, const Array& reference) {
+            require_1d(theta, "theta");
+            require_1d(reference, "reference");
+            if (theta.shape(0) != reference.shape(0)) throw py::value_error("theta and reference differ in length");
+            const std::size_t n = static_cast<std::size_t>(theta.shape(0));
+            auto tau = new_array<S>(n);
+            auto proxy = new_array<S>(n);
+            auto sigma = new_array<S>(n);
+            auto saturated = new_array<bool>(n);
+            auto status = new_array<std::uint8_t>(n);
+            const S* th = theta.data();
+            const S* r = reference.data();
+            S* o_tau = tau.mutable_data();
+            S* o_proxy = proxy.mutable_data();
+            S* o_sigma = sigma.mutable_data();
+            bool* o_sat = saturated.mutable_data();
+            std::uint8_t* o_status = status.mutable_data();
+            {
+              py::gil_scoped_release release;
+              Psmc psmc = self;  // a local copy the output pointers cannot alias (see trajectory.cpp)
+              for (std::size_t k = 0; k < n; ++k) {
+                const PsmcSample s = psmc.step(th[k], r[k]);
+                o_tau[k] = s.tau;
+                o_proxy[k] = s.proxy;
+                o_sigma[k] = s.sigma;
+                o_sat[k] = s.saturated;
+                o_status[k] = static_cast<std::uint8_t>(s.status);
+              }
+              self = psmc;
+            }
+            py::dict out;
+            out["tau"] = tau;
+            out["proxy"] = proxy;
+            out["sigma"] = sigma;
+            out["saturated"] = saturated;
+            out["status"] = status;
+            return out;
+          },
+          py::arg("theta"), py::arg("reference"),
+          "step() over two equal-length arrays (rad) in one C++ loop without the GIL. Returns a dict of arrays: "
+          "tau (Nm), proxy, sigma (rad), saturated (bool), status (uint8: PsmcStatus values).")
+      .def("reset", py::overload_cast<S>(&Psmc::reset), py::arg("measured_angle"),
+           "Bumpless restart at measured_angle (rad), reference on it.")
+      .def("reset", py::overload_cast<S, S>(&Psmc::reset), py::arg("measured_angle"), py::arg("reference"),
+           "Bumpless restart off the reference (rad).")
+      .def_property_readonly("gains", &Psmc::gains)
+      .def_property_readonly("period", &Psmc::period, "Tc, s")
+      .def_property_readonly("proxy", &Psmc::proxy, "p[k-1], rad")
+      .def_property_readonly("torque", &Psmc::torque, "last torque, Nm")
+      .def_property_readonly("integral", &Psmc::integral, "alpha[k-1], rad s")
+      .def_property_readonly("pid_coefficient", py::overload_cast<>(&Psmc::pid_coefficient, py::const_), "G, Nm/rad")
+      .def_property_readonly("switching_coefficient", py::overload_cast<>(&Psmc::switching_coefficient, py::const_),
+                             "Q");
 }
 
 void bind_psmc(py::module_& m) {
@@ -76,84 +163,8 @@ void bind_psmc(py::module_& m) {
         "(<= 0: 3/w), J = H^2/4. inertia kg m^2, bandwidth rad/s, recovery_time s, torque_limit Nm. Does not "
         "validate: PsmcGains.validate(period) or the Psmc constructor does.");
 
-  py::class_<PsmcSample>(m, "PsmcSample", "One PSMC sample.")
-      .def_readonly("tau", &PsmcSample::tau, "torque command, Nm, |tau| <= F")
-      .def_readonly("proxy", &PsmcSample::proxy, "proxy angle p[k], rad")
-      .def_readonly("sigma", &PsmcSample::sigma, "switching function at p[k], rad")
-      .def_readonly("status", &PsmcSample::status, "PsmcStatus")
-      .def_readonly("saturated", &PsmcSample::saturated, "the torque was clamped to +-F")
-      .def("__repr__", [](const PsmcSample& s) {
-        return "PsmcSample(tau=" + num(s.tau) + ", proxy=" + num(s.proxy) + ", status=" + arms::to_string(s.status) +
-               ")";
-      });
-
-  py::class_<Psmc>(m, "Psmc",
-                   "Discrete proxy-based sliding mode control of one joint (eq. (4)). |tau| <= F and finite for any "
-                   "input. Raises ValueError (the library's text) for invalid gains or period.\n"
-                   "Not thread-safe: one object per thread (run() releases the GIL).")
-      .def(py::init([](const Gains& gains, double period, double measured_angle) {
-             raise_if_invalid(gains.validate(period), "invalid PSMC gains or period");
-             return Psmc(gains, period, measured_angle);
-           }),
-           py::arg("gains"), py::arg("period") = 0.00025, py::arg("measured_angle") = 0.0,
-           "gains: PsmcGains; period: Tc, s; measured_angle: theta at start, rad (bumpless).")
-      .def("step", &Psmc::step, py::arg("theta"), py::arg("reference"),
-           "One control sample: measured angle theta[k] (rad) and reference (rad) in, PsmcSample out.")
-      .def(
-          "run",
-          [](Psmc& self, const DoubleArray& theta, const DoubleArray& reference) {
-            require_1d(theta, "theta");
-            require_1d(reference, "reference");
-            if (theta.shape(0) != reference.shape(0)) throw py::value_error("theta and reference differ in length");
-            const std::size_t n = static_cast<std::size_t>(theta.shape(0));
-            auto tau = new_array<double>(n);
-            auto proxy = new_array<double>(n);
-            auto sigma = new_array<double>(n);
-            auto saturated = new_array<bool>(n);
-            auto status = new_array<std::uint8_t>(n);
-            const double* th = theta.data();
-            const double* r = reference.data();
-            double* o_tau = tau.mutable_data();
-            double* o_proxy = proxy.mutable_data();
-            double* o_sigma = sigma.mutable_data();
-            bool* o_sat = saturated.mutable_data();
-            std::uint8_t* o_status = status.mutable_data();
-            {
-              py::gil_scoped_release release;
-              Psmc psmc = self;  // a local copy the output pointers cannot alias (see trajectory.cpp)
-              for (std::size_t k = 0; k < n; ++k) {
-                const PsmcSample s = psmc.step(th[k], r[k]);
-                o_tau[k] = s.tau;
-                o_proxy[k] = s.proxy;
-                o_sigma[k] = s.sigma;
-                o_sat[k] = s.saturated;
-                o_status[k] = static_cast<std::uint8_t>(s.status);
-              }
-              self = psmc;
-            }
-            py::dict out;
-            out["tau"] = tau;
-            out["proxy"] = proxy;
-            out["sigma"] = sigma;
-            out["saturated"] = saturated;
-            out["status"] = status;
-            return out;
-          },
-          py::arg("theta"), py::arg("reference"),
-          "step() over two equal-length arrays (rad) in one C++ loop without the GIL. Returns a dict of arrays: "
-          "tau (Nm), proxy, sigma (rad), saturated (bool), status (uint8: PsmcStatus values).")
-      .def("reset", py::overload_cast<double>(&Psmc::reset), py::arg("measured_angle"),
-           "Bumpless restart at measured_angle (rad), reference on it.")
-      .def("reset", py::overload_cast<double, double>(&Psmc::reset), py::arg("measured_angle"), py::arg("reference"),
-           "Bumpless restart off the reference (rad).")
-      .def_property_readonly("gains", &Psmc::gains)
-      .def_property_readonly("period", &Psmc::period, "Tc, s")
-      .def_property_readonly("proxy", &Psmc::proxy, "p[k-1], rad")
-      .def_property_readonly("torque", &Psmc::torque, "last torque, Nm")
-      .def_property_readonly("integral", &Psmc::integral, "alpha[k-1], rad s")
-      .def_property_readonly("pid_coefficient", py::overload_cast<>(&Psmc::pid_coefficient, py::const_), "G, Nm/rad")
-      .def_property_readonly("switching_coefficient", py::overload_cast<>(&Psmc::switching_coefficient, py::const_),
-                             "Q");
+  bind_psmc_class<double>(m, "Psmc", "PsmcSample");
+  bind_psmc_class<float>(m, "PsmcFloat", "PsmcSampleFloat");
 }
 
 void bind_plant(py::module_& m) {
@@ -223,7 +234,7 @@ void bind_joint_controller(py::module_& m) {
            py::arg("config"), py::arg("measured_angle") = 0.0, "measured_angle: the encoder angle at start, rad")
       .def("update_reference", &Controller::update_reference, py::arg("cmd"),
            "Every T: theta_cmd[k] (rad) in, TrajectorySample out. Starts a new hold period.")
-      .def("control", &Controller::control, py::arg("theta"), "Every Tc: the measured angle (rad) in, PsmcSample out.")
+      .def("control", &Controller::control, py::arg("theta"), "Every Tc: the measured angle (rad) in, arms::PsmcSample<double> out.")
       .def_property_readonly("held_reference", &Controller::held_reference, "the reference the next control() uses, rad")
       .def(
           "run",
@@ -296,7 +307,7 @@ void bind_joint_controller(py::module_& m) {
                 o_brk[k] = s.braking;
                 o_status[k] = static_cast<std::uint8_t>(s.status);
                 bool any_saturated = false;
-                PsmcSample out{};
+                arms::PsmcSample<double> out{};
                 double angle = 0.0;
                 for (std::size_t i = 0; i < N; ++i) {
                   angle = sim != nullptr ? sim->angle() : (theta_per_row ? th[k] : th[k * N + i]);

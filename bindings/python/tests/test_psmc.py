@@ -106,3 +106,17 @@ def test_run_rejects_mismatched_lengths():
     psmc = ac.Psmc(ac.joint("theta32").default_gains())
     with pytest.raises(ValueError):
         psmc.run(np.zeros(3), np.zeros(4))
+
+
+def test_float_psmc_matches_double_to_float_rounding(rng):
+    g = ac.joint("theta32").default_gains()
+    n = 2000
+    theta = np.cumsum(rng.normal(0, 0.002, n))
+    ref = np.repeat(rng.uniform(-0.5, 0.5, n // 200), 200)
+    d = ac.Psmc(g, 0.00025, 0.0).run(theta, ref)
+    f = ac.PsmcFloat(g, 0.00025, 0.0).run(theta.astype(np.float32), ref.astype(np.float32))
+    assert f["tau"].dtype == np.float32
+    assert np.all(np.abs(f["tau"]) <= np.float32(g.F))
+    # Float rounding of the angles (1e-7 rad) times G (~4e5 Nm/rad) bounds the torque difference.
+    G = g.pid_coefficient(0.00025)
+    assert np.max(np.abs(f["tau"] - d["tau"])) <= 1e-6 * G
