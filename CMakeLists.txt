@@ -12,8 +12,14 @@ option(ARMS_INSTALL "Install the headers and the CMake package (off when arms_co
        consumer's own cmake --install does not install them)" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" ${PROJECT_IS_TOP_LEVEL})
 option(ARMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; needs ARMS_BUILD_TESTS)" OFF)
-set(ARMS_BUILD_PYTHON AUTO CACHE STRING "Build the Python module arms_control (bindings/python): AUTO (when pybind11 and
-    the Python headers are found), ON, OFF; never with ARMS_SANITIZE")
+# Default AUTO at the top level, OFF as a subproject (a consumer's build does not build the module).
+if(PROJECT_IS_TOP_LEVEL)
+  set(ARMS_PYTHON_DEFAULT AUTO)
+else()
+  set(ARMS_PYTHON_DEFAULT OFF)
+endif()
+set(ARMS_BUILD_PYTHON ${ARMS_PYTHON_DEFAULT} CACHE STRING "Build the Python module arms_control (bindings/python): AUTO
+    (when pybind11 and the Python headers are found), ON, OFF; never with ARMS_SANITIZE")
 set_property(CACHE ARMS_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 set(ARMS_SANITIZE "" CACHE STRING "Sanitizers for the project's own targets, e.g. address,undefined")
 
