@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "arms/robot/arms_joints.hpp"
@@ -475,4 +476,238 @@ TEST(JointTrajectoryModifier, ValidationBoundsWeightsAndMagnitudes) {
   EXPECT_EQ(TrajectorySettings<double>{}.validate(huge), arms::ConfigError::kMagnitudeTooLarge);
   JointLimits<float> fast{-1, 1, -1e30f, 1e30f, -1e35f, 1e35f, 1};
   EXPECT_EQ((TrajectorySettings<float>{0.5f, 1, 1}.validate(fast)), arms::ConfigError::kMagnitudeTooLarge);
+}
+
+// ---- The moving frame: shift() (joint_trajectory_modifier.hpp, "The moving frame") ----
+
+namespace shift_test {
+
+// A random command near `centre` (within +-width): holds, small steps, noise, ramps and, with
+// `non_finite`, an occasional NaN; kept inside the window so that both runs stay in one binade.
+template <typename Scalar>
+Scalar random_command(std::mt19937_64& rng, Scalar previous, double centre, double width, bool non_finite) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double p = u(rng);
+  double c = std::isfinite(previous) ? static_cast<double>(previous) : centre;
+  if (non_finite && p < 0.02) return std::numeric_limits<Scalar>::quiet_NaN();
+  if (p < 0.3) {
+    // hold
+  } else if (p < 0.5) {
+    c = centre + width * (2 * u(rng) - 1);  // a step anywhere in the window
+  } else if (p < 0.8) {
+    c += 0.01 * (2 * u(rng) - 1);  // noise, up to 20 T vmax... of a slow joint; here a few mrad
+  } else {
+    c += 0.02;  // a ramp at 40 rad/s
+  }
+  c = std::min(std::max(c, centre - width), centre + width);
+  return static_cast<Scalar>(c);
+}
+
+// The next samples after shift(s) equal the un-shifted run's minus s, bit for bit, in kPaper,
+// for random states (random command histories near 1.5 2^e) and random shifts that keep every
+// angle on the same rounding grid: s a random multiple of 2 ulps of the binade [2^e, 2^(e+1))
+// that keeps the window inside it, or that maps it onto its mirror (-2^(e+1), -2^e]. In
+// kNoOvershoot the same until the first sample whose step the target lookahead bounds (its
+// rounding margins scale with |angle|, by design); after that the re-based run stays within a
+// few ulps per sample of the un-shifted one. The oracle is an independent modifier that never
+// shifts, fed the un-shifted commands; the re-based run gets the commands minus s (exact).
+template <typename Scalar>
+void check_shift_is_a_relabelling(TrajectoryMode mode, long instances, std::uint64_t seed) {
+  const JointLimits<Scalar> lim = arms::robot::arms_joint("theta_w")->limits.template cast<Scalar>();
+  const TrajectorySettings<Scalar> settings{Scalar(0.0005), Scalar(1), Scalar(1), mode};
+  std::mt19937_64 rng(seed);
+  const int max_e = std::is_same_v<Scalar, float> ? 3 : 20;
+  long bitwise_samples = 0;
+  long limited_samples = 0;
+  long compared_samples = 0;
+  long diverged_instances = 0;
+  for (long instance = 0; instance < instances; ++instance) {
+    const int e = std::uniform_int_distribution<int>(0, max_e)(rng);
+    const double binade = std::ldexp(1.0, e);
+    const double ulp = std::ldexp(1.0, e - std::numeric_limits<Scalar>::digits + 1);
+    const double centre = 1.5 * binade;
+    const double width = 0.05 * binade > 0.2 ? 0.2 : 0.05 * binade;
+    JointTrajectoryModifier<Scalar> a(lim, settings, static_cast<Scalar>(centre));
+    ASSERT_EQ(a.config_error(), arms::ConfigError::kNone);
+    Scalar c = static_cast<Scalar>(centre);
+    const int warm_up = std::uniform_int_distribution<int>(0, 200)(rng);
+    for (int k = 0; k < warm_up; ++k) {
+      c = random_command<Scalar>(rng, c, centre, width, true);
+      (void)a.step(c);
+    }
+    // The shift: same binade (|s| <= 0.2 2^e) or the mirror (s near 3 2^e), a multiple of 2 ulps.
+    const bool mirror = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+    const double quanta = 0.2 * binade / (2 * ulp);
+    double s = 2 * ulp * std::floor(std::uniform_real_distribution<double>(-quanta, quanta)(rng));
+    if (mirror) s += 3 * binade;
+    const Scalar offset = static_cast<Scalar>(s);
+    ASSERT_EQ(static_cast<double>(offset), s);
+    JointTrajectoryModifier<Scalar> b = a;
+    ASSERT_TRUE(b.shift(offset)) << "e=" << e << " s=" << s;
+    // The re-based state: the references minus s and the same step, bit for bit.
+    ASSERT_EQ(b.reference(), a.reference() - offset);
+    ASSERT_EQ(b.velocity(), a.velocity());
+    bool diverged = false;
+    for (int k = 0; k < 100; ++k) {
+      c = random_command<Scalar>(rng, c, centre, width, true);
+      const Scalar cb = c - offset;  // exact: same grid
+      ASSERT_TRUE(!std::isfinite(c) || static_cast<double>(cb) == static_cast<double>(c) - s);
+      const TrajectorySample<Scalar> sa = a.step(c);
+      const TrajectorySample<Scalar> sb = b.step(cb);
+      // The precondition of bit-identity: the un-shifted run stays in its binade.
+      ASSERT_GE(static_cast<double>(sa.theta_ref), binade);
+      ASSERT_LT(static_cast<double>(sa.theta_ref), 2 * binade);
+      ++compared_samples;
+      if (sa.target_limited || sb.target_limited) ++limited_samples;
+      if (diverged) continue;
+      const bool same = sb.theta_ref == sa.theta_ref - offset && sb.phi_ref == sa.phi_ref - offset &&
+                        sb.velocity == sa.velocity && sb.acceleration == sa.acceleration &&
+                        sb.status == sa.status && sb.active_rows == sa.active_rows && sb.modified == sa.modified &&
+                        sb.braking == sa.braking && sb.target == sa.target && sb.target_limited == sa.target_limited;
+      if (same) {
+        ++bitwise_samples;
+        continue;
+      }
+      // Only where the lookahead ran (its margins scale with |angle|): the first difference.
+      ASSERT_EQ(mode, TrajectoryMode::kNoOvershoot) << "e=" << e << " s=" << s << " k=" << k;
+      ASSERT_TRUE(sa.target != arms::TargetKind::kNone || sb.target != arms::TargetKind::kNone)
+          << "e=" << e << " s=" << s << " k=" << k;
+      diverged = true;
+      ++diverged_instances;
+    }
+  }
+  std::printf("[ shift ] %s %s: %ld instances, %ld samples, %ld bit for bit, %ld with the lookahead bounding a "
+              "step; %ld instances differ from there on\n",
+              std::is_same_v<Scalar, float> ? "float" : "double", arms::to_string(mode), instances, compared_samples,
+              bitwise_samples, limited_samples, diverged_instances);
+  if (mode == TrajectoryMode::kPaper) {
+    EXPECT_EQ(bitwise_samples, compared_samples);
+  } else {
+    EXPECT_GT(limited_samples, 0);  // the lookahead was exercised
+  }
+  EXPECT_GT(bitwise_samples, compared_samples / 4);
+}
+
+}  // namespace shift_test
+
+TEST(JointTrajectoryModifier, ShiftIsARelabellingBitForBitPaperDouble) {
+  shift_test::check_shift_is_a_relabelling<double>(TrajectoryMode::kPaper, arms::test::scaled(400),
+                                                   arms::test::kSeed + 71);
+}
+TEST(JointTrajectoryModifier, ShiftIsARelabellingBitForBitPaperFloat) {
+  shift_test::check_shift_is_a_relabelling<float>(TrajectoryMode::kPaper, arms::test::scaled(400),
+                                                  arms::test::kSeed + 72);
+}
+TEST(JointTrajectoryModifier, ShiftIsARelabellingNoOvershootDouble) {
+  shift_test::check_shift_is_a_relabelling<double>(TrajectoryMode::kNoOvershoot, arms::test::scaled(400),
+                                                   arms::test::kSeed + 73);
+}
+TEST(JointTrajectoryModifier, ShiftIsARelabellingNoOvershootFloat) {
+  shift_test::check_shift_is_a_relabelling<float>(TrajectoryMode::kNoOvershoot, arms::test::scaled(400),
+                                                  arms::test::kSeed + 74);
+}
+
+// The robot's shift, s = +-Q at |theta_ref| >= Q (Q = 4 rad, a finer frame): taken, exact, and
+// the re-based history goes on satisfying (I2)-(I3) to 16 ulps of its own scale (recomputed
+// here from the re-based references, the last two before the shift re-based in double), with
+// random commands around the reference, both modes, both types; it stays within a few ulps of
+// Q per sample of the un-shifted run (it is the more finely rounded one).
+template <typename Scalar>
+void check_robot_shift(TrajectoryMode mode, long instances, std::uint64_t seed) {
+  const JointLimits<Scalar> lim = arms::robot::arms_joint("theta_w")->limits.template cast<Scalar>();
+  const TrajectorySettings<Scalar> settings{Scalar(0.0005), Scalar(1), Scalar(1), mode};
+  const double t = 0.0005;
+  const double tv = t * 62.83;
+  const double t2a = t * t * 200.0;
+  const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0;
+  double worst_gap = 0;
+  const auto next_command = [&](double c, double sign) {
+    return c + sign * (0.01 + 0.02 * u(rng)) + (u(rng) > 0.95 ? 0.3 * u(rng) : 0.0);
+  };
+  for (long instance = 0; instance < instances; ++instance) {
+    const double sign = u(rng) < 0 ? -1.0 : 1.0;
+    JointTrajectoryModifier<Scalar> a(lim, settings, static_cast<Scalar>(sign * 3.0));
+    // Drive past |Q| with noise on the command: the state there is random.
+    double c = sign * 3.0;
+    double h1 = sign * 3.0;  // a's last two references, for the re-based history
+    double h2 = h1;
+    for (int k = 0; k < 100000 && std::fabs(h1) < 4.0; ++k) {
+      c = next_command(c, sign);
+      h2 = h1;
+      h1 = static_cast<double>(a.step(static_cast<Scalar>(c)).theta_ref);
+    }
+    ASSERT_GE(std::fabs(h1), 4.0);
+    const Scalar offset = static_cast<Scalar>(sign * 4.0);
+    const double s = static_cast<double>(offset);
+    JointTrajectoryModifier<Scalar> b = a;
+    ASSERT_TRUE(b.can_shift(offset));
+    ASSERT_TRUE(b.shift(offset));
+    ASSERT_EQ(static_cast<double>(b.reference()), h1 - s);
+    ASSERT_EQ(b.velocity(), a.velocity());
+    double b1 = h1 - s;  // exact in double
+    double b2 = h2 - s;
+    for (int n = 0; n < 400; ++n) {
+      c = next_command(c, sign);
+      const Scalar ca = static_cast<Scalar>(c);
+      const Scalar cb = ca - offset;  // exact (detail/exact_shift.hpp): the same commands, re-based
+      ASSERT_EQ(static_cast<double>(cb), static_cast<double>(ca) - s);
+      const TrajectorySample<Scalar> sa = a.step(ca);
+      const TrajectorySample<Scalar> sb = b.step(cb);
+      const double r = static_cast<double>(sb.theta_ref);
+      const double scale = std::max({1.0, std::fabs(r), std::fabs(b1), std::fabs(b2), tv, t2a});
+      const double step = r - b1;
+      const double curv = (r - b1) - (b1 - b2);
+      const double out_v = std::max(-tv - step, step - tv) / (eps * scale);
+      const double out_a = std::max(-t2a - curv, curv - t2a) / (eps * scale);
+      worst = std::max({worst, out_v, out_a});
+      ASSERT_LE(out_v, 16.0) << "n=" << n;
+      ASSERT_LE(out_a, 16.0) << "n=" << n;
+      b2 = b1;
+      b1 = r;
+      const double gap = std::fabs(r + s - static_cast<double>(sa.theta_ref));
+      worst_gap = std::max(worst_gap, gap);
+    }
+  }
+  std::printf("[ shift ] robot shift +-4 rad, %s %s: %ld instances x 400 samples, (I2)-(I3) worst %.2f ulps of S_k "
+              "(tolerance 16); the two runs (both valid) end up to %.2g rad apart\n",
+              std::is_same_v<Scalar, float> ? "float" : "double", arms::to_string(mode), instances, worst,
+              worst_gap);
+}
+
+TEST(JointTrajectoryModifier, RobotShiftKeepsTheLimitsOnTheReBasedHistory) {
+  for (const TrajectoryMode mode : {TrajectoryMode::kPaper, TrajectoryMode::kNoOvershoot}) {
+    check_robot_shift<float>(mode, arms::test::scaled(50), arms::test::kSeed + 75);
+    check_robot_shift<double>(mode, arms::test::scaled(50), arms::test::kSeed + 76);
+  }
+}
+
+// Refused, state unchanged: a joint with an angle limit (even one), a non-finite offset, an
+// inexact shift (a reference below half the offset), an unconfigured modifier, a shift beyond R.
+TEST(JointTrajectoryModifier, ShiftIsRefusedForLimitedJointsAndInexactOffsets) {
+  const JointLimits<float> wheel = arms::robot::arms_joint("theta_w")->limits.cast<float>();
+  JointLimits<float> one_sided = wheel;
+  one_sided.angle_min = -10.0f;
+  const JointLimits<float> limited = arms::robot::arms_joint("theta32")->limits.cast<float>();
+  for (const JointLimits<float>& lim : {one_sided, limited}) {
+    JointTrajectoryModifier<float> m(lim, {0.0005f, 1, 1}, 0.5f);
+    ASSERT_EQ(m.config_error(), arms::ConfigError::kNone);
+    EXPECT_FALSE(m.can_shift(0.25f));
+    EXPECT_FALSE(m.shift(0.25f));
+    EXPECT_EQ(m.reference(), 0.5f);
+  }
+  JointTrajectoryModifier<float> m(wheel, {0.0005f, 1, 1}, 1.0f + std::numeric_limits<float>::epsilon());
+  ASSERT_EQ(m.config_error(), arms::ConfigError::kNone);
+  EXPECT_FALSE(m.shift(std::numeric_limits<float>::quiet_NaN()));
+  EXPECT_FALSE(m.shift(std::numeric_limits<float>::infinity()));
+  EXPECT_FALSE(m.shift(1024.0f));  // 1 + eps - 1024 is not a float
+  EXPECT_FALSE(m.shift(-1000.0f));  // exact, but 1001 is beyond the range R (26 rad)
+  EXPECT_EQ(m.reference(), 1.0f + std::numeric_limits<float>::epsilon());
+  EXPECT_TRUE(m.shift(1.0f));  // Sterbenz
+  EXPECT_EQ(m.reference(), std::numeric_limits<float>::epsilon());
+  EXPECT_TRUE(m.shift(0.0f));
+  JointTrajectoryModifier<float> unconfigured;
+  EXPECT_FALSE(unconfigured.shift(1.0f));
 }

@@ -81,6 +81,21 @@
 //!   derivative kick B dtheta/Tc. A gap during which the joint did not move is
 //!   invisible: the outputs after it equal those of a controller that never saw it.
 //!
+//! ## The moving frame (shift(), for an unlimited joint such as the wheel)
+//! shift(s) subtracts s from the stored angles, the proxies p[k-1], p[k-2] and
+//! the held reference, and refuses (state unchanged) unless all are exact
+//! (detail/exact_shift.hpp; the robot's s = +-2^q at |theta_ref| >= 2^q is).
+//! The rest of the state is differences (alpha'[k-1] = theta - p, the sum
+//! A1 of theta - p, beta[k-1], beta[k-2] = p - r) and stays. The law depends
+//! on differences only (tau = M p'' - B alpha'' - K alpha' - L alpha,
+//! beta = p - theta_ref): with theta and theta_ref given in the new frame
+//! (theta - s, r - s exactly), e = theta - p1, v1 = p1 - p2 and r - p1 are the
+//! old ones bit for bit, so the first torque after a shift is the un-shifted
+//! one bit for bit, |tau| <= F and the finite-state argument are untouched;
+//! only the new proxy p = r + beta_s (or p1 + tau/G + hn) is rounded on the
+//! new frame's grid (the same bits when both frames' angles share one grid,
+//! finer otherwise).
+//!
 //! ## No heap
 //! The state is a fixed set of Scalars; no per-sample call allocates, throws
 //! or uses virtual dispatch (the allocation-counting test relies on this).
@@ -101,6 +116,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+
+#include "arms/detail/exact_shift.hpp"
 
 namespace arms {
 
@@ -406,6 +423,26 @@ class Psmc {
     last_.saturated = saturated;
     last_.status = status;
     return last_;
+  }
+
+  //! Whether shift(offset) would be taken: p[k-1], p[k-2], the held reference and the last
+  //! output's proxy all shift exactly by `offset` (finite).
+  [[nodiscard]] bool can_shift(Scalar offset) const noexcept {
+    Scalar x = Scalar(0);
+    return arms::detail::shifted_exactly(p1_, offset, x) && arms::detail::shifted_exactly(p2_, offset, x) &&
+           arms::detail::shifted_exactly(ref_, offset, x) && arms::detail::shifted_exactly(last_.proxy, offset, x);
+  }
+
+  //! The moving frame (file comment): subtracts `offset` (rad) from the stored angles; later
+  //! measurements and references are given relative to the old frame's `offset`. Returns false
+  //! and changes nothing unless can_shift(offset). O(1), noexcept.
+  [[nodiscard]] bool shift(Scalar offset) noexcept {
+    if (!can_shift(offset)) return false;
+    p1_ -= offset;
+    p2_ -= offset;
+    ref_ -= offset;
+    last_.proxy -= offset;
+    return true;
   }
 
   [[nodiscard]] const PsmcGains<Scalar>& gains() const noexcept { return gains_; }

@@ -372,6 +372,24 @@ template <typename Scalar>
                              static_cast<W>(channel.angle_offset));
 }
 
+//! Unwrapped count -> joint angle in a moving frame, rad: count_to_angle(channel, count) - offset,
+//! formed in at least double and rounded once to Scalar (so exactly rounded up to the double
+//! evaluation's own ~1e-16 relative error). For an unlimited joint re-based by the robot
+//! controller (robot::RobotController::wheel_offset(): the float wheel). The counter words and
+//! EncoderUnwrapper's 64-bit count never shift: a frame shift changes `offset` only, so wraps
+//! of the counter and shifts of the frame cannot interfere, and the re-based angle has the
+//! float resolution of the small re-based value instead of that of the total angle.
+template <typename Scalar>
+[[nodiscard]] Scalar count_to_angle(const MotorChannel<Scalar>& channel, std::int64_t count,
+                                    detail::Wide<Scalar> offset) noexcept {
+  using W = detail::Wide<Scalar>;
+  const W counts_per_joint_rev = static_cast<W>(channel.counts_per_rev) * static_cast<W>(channel.gear_ratio);
+  return static_cast<Scalar>((static_cast<W>(channel.angle_sign) * detail::kTwoPi<Scalar> * static_cast<W>(count) /
+                                  counts_per_joint_rev +
+                              static_cast<W>(channel.angle_offset)) -
+                             offset);
+}
+
 //! Joint angle -> the nearest unwrapped count (the inverse of count_to_angle(); for homing and tests).
 //! NaN gives 0; results saturate at +-2^62.
 template <typename Scalar>
@@ -382,6 +400,24 @@ template <typename Scalar>
   W count = std::nearbyint(static_cast<W>(channel.angle_sign) *
                            (static_cast<W>(angle) - static_cast<W>(channel.angle_offset)) * counts_per_joint_rev /
                            detail::kTwoPi<Scalar>);
+  const W limit = std::ldexp(W(1), 62);
+  if (!(count < limit)) count = limit;
+  if (!(count > -limit)) count = -limit;
+  return static_cast<std::int64_t>(count);
+}
+
+//! A re-based joint angle (the angle minus `offset`, rad) -> the nearest unwrapped count: the
+//! inverse of count_to_angle(channel, count, offset), evaluated as angle_to_count() of
+//! angle + offset in at least double.
+template <typename Scalar>
+[[nodiscard]] std::int64_t angle_to_count(const MotorChannel<Scalar>& channel, Scalar angle,
+                                          detail::Wide<Scalar> offset) noexcept {
+  using W = detail::Wide<Scalar>;
+  if (std::isnan(angle)) return 0;
+  const W counts_per_joint_rev = static_cast<W>(channel.counts_per_rev) * static_cast<W>(channel.gear_ratio);
+  W count = std::nearbyint(static_cast<W>(channel.angle_sign) *
+                           ((static_cast<W>(angle) + offset) - static_cast<W>(channel.angle_offset)) *
+                           counts_per_joint_rev / detail::kTwoPi<Scalar>);
   const W limit = std::ldexp(W(1), 62);
   if (!(count < limit)) count = limit;
   if (!(count > -limit)) count = -limit;

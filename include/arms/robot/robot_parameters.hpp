@@ -37,6 +37,7 @@
 #include "arms/control/joint_config.hpp"
 #include "arms/control/psmc.hpp"
 #include "arms/control/reference_hold.hpp"
+#include "arms/detail/exact_compare.hpp"
 #include "arms/kinematics/arm_geometry.hpp"
 #include "arms/robot/arms_gains.hpp"
 #include "arms/robot/arms_geometry.hpp"
@@ -103,6 +104,13 @@ struct RobotParameters {
   kinematics::WholeBodyParameters<Scalar> kinematics{};
   EncoderCheck<Scalar> encoder{};
   StaleCheck stale{};
+  //! The wheel's moving frame Q, rad: 0 (the default) keeps every angle absolute. A power of
+  //! two Q > 0 makes RobotController re-base the wheel (theta_w) by +-Q whenever its reference
+  //! passes |Q|, so that a float controller can drive forever (continuous_range() caps an
+  //! absolute wheel angle at 26 rad in float); the wheel's angles in the command, the
+  //! measurements and the outputs are then relative to RobotController::wheel_offset(). Valid:
+  //! the wheel without angle limits, 2 T vmax <= Q <= continuous_range() / 4. ARMS in float: 4.
+  Scalar wheel_frame = Scalar(0);
 
   [[nodiscard]] Scalar trajectory_period() const noexcept { return period; }  ///< T, s
   //! Tc = T / N, s.
@@ -214,6 +222,7 @@ enum class RobotConfigError : std::uint8_t {
   kStaleCheckInvalid,      ///< lost_samples <= decimation or > 10^9
   kKinematicsLimitsWider,  ///< an arm's joint range, set inside (-pi, pi), is wider than the motor's angle limits (index: the motor)
   kStartNotFinite,         ///< a start (measured) angle is NaN/inf (index: the motor); RobotTrajectory/RobotServo only
+  kWheelFrameInvalid,      ///< wheel_frame is not 0 nor a power of two in [2 T vmax, continuous_range() / 4], or the wheel has angle limits
 };
 
 //! A short English description of `error`.
@@ -231,6 +240,9 @@ enum class RobotConfigError : std::uint8_t {
       return "an arm's kinematic joint range must lie inside the motor's angle limits (the IK would command "
              "angles the trajectory stops short of)";
     case RobotConfigError::kStartNotFinite: return "a start angle (encoder reading) is not finite";
+    case RobotConfigError::kWheelFrameInvalid:
+      return "wheel_frame must be 0 (off) or a power of two in [2 T vmax, continuous range / 4] rad, for a wheel "
+             "without angle limits";
   }
   return "unknown error";
 }
@@ -263,6 +275,23 @@ template <typename Scalar>
     }
   }
   return false;
+}
+
+//! RobotParameters::wheel_frame: 0, or a power of two Q with 2 T vmax <= Q <= continuous_range() / 4
+//! for a wheel without angle limits. Why these bounds: at a shift |theta_ref[k-1]| >= Q and
+//! theta_ref[k-2] is within T vmax <= Q / 2 of it, so both shift exactly (detail/exact_shift.hpp);
+//! the re-based reference stays below Q + T vmax << continuous_range(), where the rate limits still
+//! span 16 ulps.
+template <typename Scalar>
+[[nodiscard]] bool wheel_frame_valid(const RobotParameters<Scalar>& p) noexcept {
+  const Scalar q = p.wheel_frame;
+  if (arms::detail::exactly_equal(q, Scalar(0))) return true;
+  const JointLimits<Scalar>& l = p.joints[kWheelIndex].limits;
+  if (!(q > Scalar(0)) || !std::isfinite(q) || std::isfinite(l.angle_min) || std::isfinite(l.angle_max)) return false;
+  int exponent = 0;
+  if (!arms::detail::exactly_equal(std::frexp(q, &exponent), Scalar(0.5))) return false;  // a power of two
+  const Scalar step = p.period * std::fmax(-l.velocity_min, l.velocity_max);
+  return Scalar(2) * step <= q && q <= p.continuous_range(kWheelIndex) / Scalar(4);
 }
 }  // namespace detail
 
@@ -318,7 +347,9 @@ template <typename Scalar>
   }
   if (p.stale.lost_samples <= p.decimation || p.stale.lost_samples > 1000000000) {
     r.error = RobotConfigError::kStaleCheckInvalid;
+    return r;
   }
+  if (!detail::wheel_frame_valid(p)) r.error = RobotConfigError::kWheelFrameInvalid;
   return r;
 }
 

@@ -67,6 +67,7 @@
 
 #include "arms/control/psmc.hpp"
 #include "arms/control/reference_hold.hpp"
+#include "arms/detail/exact_shift.hpp"
 #include "arms/robot/faults.hpp"
 #include "arms/robot/reference_frame.hpp"
 #include "arms/robot/robot_parameters.hpp"
@@ -172,6 +173,34 @@ class RobotServo {
       out.any |= bits;
     }
     if (since_frame_ < p_.stale.lost_samples) ++since_frame_;
+  }
+
+  //! Whether shift(j, offset) would be taken: motor j has no angle limits, and its PSMC and the
+  //! hold's start, target and last output shift exactly by `offset`.
+  [[nodiscard]] bool can_shift(std::size_t j, Scalar offset) const noexcept {
+    if (!config_.ok() || j >= kJointCount) return false;
+    const JointLimits<Scalar>& lim = p_.joints[j].limits;
+    if (std::isfinite(lim.angle_min) || std::isfinite(lim.angle_max)) return false;
+    Scalar x = Scalar(0);
+    return psmc_[j].can_shift(offset) && arms::detail::shifted_exactly(start_[j], offset, x) &&
+           arms::detail::shifted_exactly(target_[j], offset, x) && arms::detail::shifted_exactly(output_[j], offset, x);
+  }
+
+  //! Re-bases motor j (an unlimited joint: the wheel) by -offset, rad: PSMC (Psmc::shift(): the
+  //! torque law depends on differences only), the hold's ramp (start, target, last output:
+  //! exact, so the ramp's remaining samples are the old ones minus offset to rounding) and the
+  //! encoder's last accepted reading (rounded to nearest; the jump check compares differences
+  //! with a margin of jump_factor vmax Tc, far above an ulp). The range window is infinite for
+  //! such a joint. Later readings of motor j are taken in the new frame. false, nothing
+  //! changed, unless can_shift(j, offset).
+  [[nodiscard]] bool shift(std::size_t j, Scalar offset) noexcept {
+    if (!can_shift(j, offset)) return false;
+    (void)psmc_[j].shift(offset);
+    start_[j] -= offset;
+    target_[j] -= offset;
+    output_[j] -= offset;
+    last_good_[j] -= offset;  // NaN (no reading since clear_encoder_fault()) stays NaN
+    return true;
   }
 
   //! After re-homing motor j's encoder: clears a latched kEncoderLost. The motor then re-engages

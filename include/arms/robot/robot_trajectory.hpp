@@ -16,7 +16,8 @@
 //!   (RobotParameters::continuous_range(): 3.5e9 rad in double, 26 rad in float)
 //!   is held the same way (kTargetInvalid | kBeyondResolution): there the rate
 //!   limits are below the angle's rounding and the reference would stall or
-//!   turn NaN. A float controller on a driving robot must rebase the wheel angle.
+//!   turn NaN. A float controller on a driving robot re-bases the wheel angle:
+//!   RobotParameters::wheel_frame, driven by RobotController through shift().
 //! The guarantees (I1)-(I3) of every motor are those of its
 //! JointTrajectoryModifier: every command it sees is finite, so every reference
 //! sample is inside the angle, velocity and acceleration limits (unless the
@@ -35,6 +36,7 @@
 
 #include <Eigen/Core>
 
+#include "arms/detail/exact_shift.hpp"
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/leg_arm.hpp"
 #include "arms/kinematics/pan_tilt_arm.hpp"
@@ -92,6 +94,32 @@ class RobotTrajectory {
   [[nodiscard]] const std::array<kinematics::IkStatus, 4>& arm_status() const noexcept { return arm_status_; }
   //! The last step's trajectory sample of motor `j` (velocity, acceleration, QP diagnostics).
   [[nodiscard]] const TrajectorySample<Scalar>& sample(std::size_t j) const noexcept { return samples_[j]; }
+
+  //! Whether shift(j, offset) would be taken: motor j has no angle limits and its modifier and
+  //! the frame's two references shift exactly (JointTrajectoryModifier::can_shift()).
+  [[nodiscard]] bool can_shift(std::size_t j, Scalar offset) const noexcept {
+    if (!config_.ok() || j >= kJointCount) return false;
+    Scalar x = Scalar(0);
+    return joints_[j].can_shift(offset) && arms::detail::shifted_exactly(frame_.previous[j], offset, x) &&
+           arms::detail::shifted_exactly(frame_.current[j], offset, x);
+  }
+
+  //! Re-bases motor j (an unlimited joint: the wheel) by -offset, rad: its trajectory modifier
+  //! (JointTrajectoryModifier::shift(), which proves (I1)-(I3) across it), the frame's two
+  //! references, the held joint command and the last sample's angles (the commands rounded to
+  //! nearest: exact near the reference). Later commands of motor j are taken in the new frame.
+  //! RobotController drives it (RobotParameters::wheel_frame). false, nothing changed, unless
+  //! can_shift(j, offset).
+  [[nodiscard]] bool shift(std::size_t j, Scalar offset) noexcept {
+    if (!can_shift(j, offset)) return false;
+    (void)joints_[j].shift(offset);
+    frame_.previous[j] -= offset;
+    frame_.current[j] -= offset;
+    command_[j] -= offset;
+    samples_[j].phi_ref -= offset;
+    samples_[j].theta_ref -= offset;
+    return true;
+  }
 
   //! Every T: one trajectory period. Returns the new frame (also frame()).
   const Frame& step(const Command& command) noexcept {

@@ -51,6 +51,43 @@
 //!    commands inside the limits, O(1) cost and no heap hold as in kPaper
 //!    (proofs in that header).
 //!
+//! The moving frame (unlimited joints: both angle limits infinite, the wheel).
+//! In float the rates of a driving wheel fall below the angle's rounding after
+//! tens of radians (S_k grows with |theta_ref|, the range R caps it), so its
+//! angles are re-based: shift(s) subtracts s from every stored angle (the last
+//! two references and the command windows of step 1 and of the target
+//! lookahead); the caller then gives commands in the new frame and adds s to
+//! the references it reads. Limited joints never shift (refused: their limits
+//! are absolute).
+//!  * Exact. shift() refuses (state unchanged) unless both references are
+//!    shifted exactly (checked: detail/exact_shift.hpp, which also proves the
+//!    robot's choice s = +-2^q at |theta_ref| >= 2^q exact). The commands are
+//!    rounded to nearest: exact in the same conditions (a command within a
+//!    factor 2 of the reference), else moved by at most half an ulp, which is
+//!    allowed since (I1)-(I3) hold for any command sequence.
+//!  * (I1)-(I3) hold across the shift. (I1) is void without angle limits. The
+//!    state the proofs above need is the previous step p = theta_ref[k-1] -
+//!    theta_ref[k-2] inside [T vmin, T vmax]: after an exact shift both
+//!    references are the old ones minus s exactly, so their difference is the
+//!    same real number and rounds to the same bits; so are the QP's inputs
+//!    d_0 = c_0 - theta_ref[k-1], d_h = c_h - c_{h-1} (from exactly shifted
+//!    commands) and every difference the lookahead forms. The next sample's
+//!    rows (I2)-(I3) are therefore the un-shifted run's, and the rounding
+//!    argument above holds with S_k of the new, smaller angles: the re-based
+//!    history continues as a valid history, to 16 ulps of its own scale.
+//!  * Bit for bit. Every other operation of steps 1 and 2 for an unlimited joint
+//!    is a difference of stored angles or theta_ref[k-1] + u for a step u formed
+//!    from differences, except the clamp to [-R, R] and, in kNoOvershoot, the
+//!    rounding margins kSafeUlps, kMarginUlps, which scale with |theta_ref| +
+//!    |target| (a finer frame gets a smaller margin, by design). So in kPaper,
+//!    when every angle of both runs rounds on the same grid (s a multiple of
+//!    2 ulps of the angles, both runs inside binades of equal ulp), the samples
+//!    after shift(s) equal the un-shifted run's minus s, bit for bit; in
+//!    kNoOvershoot they do until the lookahead bounds a step. A shift into a
+//!    finer frame (the robot's) rounds theta_ref[k-1] + u more finely: the
+//!    re-based run is then the more accurate one, not a bit copy.
+//!    (tests/trajectory/test_joint_trajectory_modifier.cpp, "Shift" tests.)
+//!
 //! @code
 //! arms::JointTrajectoryModifier<double> joint(arms::robot::arms_joint("theta32")->limits,
 //!                                             arms::TrajectorySettings<double>{0.0005, 1.0, 1.0},
@@ -70,6 +107,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "arms/detail/exact_shift.hpp"
 #include "arms/qp/rate_qp.hpp"
 #include "arms/trajectory/angle_limit_filter.hpp"
 #include "arms/trajectory/braking.hpp"
@@ -208,6 +246,29 @@ class JointTrajectoryModifier {
       out.status = TrajectoryStatus::kCommandOutOfRange;
     }
     return out;
+  }
+
+  //! Whether shift(offset) would be taken: a configured joint without angle limits whose two
+  //! references are shifted exactly by `offset` (finite) and stay within the range [-R, R].
+  [[nodiscard]] bool can_shift(Scalar offset) const noexcept {
+    if (error_ != ConfigError::kNone || std::isfinite(limits_.angle_min) || std::isfinite(limits_.angle_max)) {
+      return false;
+    }
+    Scalar r1 = Scalar(0);
+    Scalar r2 = Scalar(0);
+    return arms::detail::shifted_exactly(step1_.ref1(), offset, r1) &&
+           arms::detail::shifted_exactly(step1_.ref2(), offset, r2) && std::fabs(r1) <= range_ &&
+           std::fabs(r2) <= range_;
+  }
+
+  //! The moving frame (file comment): subtracts `offset` (rad) from every stored angle, so that
+  //! the next commands are taken, and the references given, relative to the old frame's
+  //! `offset`. Returns false and changes nothing unless can_shift(offset). O(1), noexcept.
+  [[nodiscard]] bool shift(Scalar offset) noexcept {
+    if (!can_shift(offset)) return false;
+    step1_.shift(offset);
+    lookahead_.shift(offset);
+    return true;
   }
 
   [[nodiscard]] Scalar reference() const noexcept { return step1_.ref1(); }  ///< theta_ref[k], rad

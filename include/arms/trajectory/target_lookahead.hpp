@@ -259,6 +259,12 @@ class TargetLookahead {
     return out;
   }
 
+  //! Re-bases the command window by -offset, rad (each rounded to nearest); the smoothed
+  //! increment is a difference and stays. For JointTrajectoryModifier::shift().
+  void shift(Scalar offset) noexcept {
+    command_ = {command_[0] - offset, command_[1] - offset, command_[2] - offset};
+  }
+
   //! The smoothed command increment s, rad per sample (before clamping to [T vmin, T vmax]).
   [[nodiscard]] Scalar increment() const noexcept { return increment_; }
 

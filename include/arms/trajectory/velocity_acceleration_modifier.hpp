@@ -104,6 +104,15 @@ class VelocityAccelerationModifier {
     ref1_ = theta_ref;
   }
 
+  //! Re-bases every stored angle (both commands, both references) by -offset, rad: the moving
+  //! frame of an unlimited joint (JointTrajectoryModifier::shift() checks exactness and owns
+  //! the proof). Each is rounded to nearest; the caller has checked the references are exact.
+  void shift(Scalar offset) noexcept {
+    command_ = {command_[0] - offset, command_[1] - offset};
+    ref1_ -= offset;
+    ref2_ -= offset;
+  }
+
   //! propose() then accept(phi_ref): step 1 alone (the wheel).
   [[nodiscard]] VelocityAccelerationResult<Scalar> step(Scalar command) noexcept {
     const VelocityAccelerationResult<Scalar> out = propose(command);
