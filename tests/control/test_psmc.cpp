@@ -23,6 +23,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -920,3 +921,103 @@ TEST(PsmcScenario, SaturatedPidWindsUpAndPsmcDoesNot) {
 }
 
 }  // namespace
+
+// ---- The moving frame: Psmc::shift() (psmc.hpp, "The moving frame") ----
+
+// Random states (a random closed history: noisy measurements and references near 1.5 2^e, some
+// saturating, some NaN), random shifts that keep every angle on the same rounding grid (a
+// multiple of 2 ulps of the binade [2^e, 2^(e+1)), same binade or its mirror): the next samples
+// equal the un-shifted controller's, the torque and sigma bit for bit and the proxy minus s bit
+// for bit. The oracle is an independent controller that never shifts, fed the un-shifted inputs.
+// A shift into a finer frame (s = 2^e from [2^e, 2^(e+1))): the first torque is still the
+// un-shifted one bit for bit (the law reads differences only) and |tau| <= F throughout.
+template <typename Scalar>
+void check_psmc_shift(long instances, std::uint64_t seed) {
+  const PsmcGains<Scalar> gains = arms::tune_psmc(Scalar(0.02), Scalar(60), Scalar(0), Scalar(20));
+  const Scalar tc = Scalar(0.00025);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int max_e = std::is_same_v<Scalar, float> ? 4 : 20;
+  long bitwise = 0;
+  long saturated = 0;
+  for (long instance = 0; instance < instances; ++instance) {
+    const int e = std::uniform_int_distribution<int>(0, max_e)(rng);
+    const double binade = std::ldexp(1.0, e);
+    const double ulp = std::ldexp(1.0, e - std::numeric_limits<Scalar>::digits + 1);
+    const double centre = 1.5 * binade;
+    const double width = std::min(0.05 * binade, 0.2);
+    const auto near = [&](double spread) { return static_cast<Scalar>(centre + spread * width * u(rng)); };
+    // Mostly tracking (within 0.01 mrad of the reference), sometimes far off (saturating), rarely NaN.
+    const auto measurement = [&](double reference) {
+      const double p = u(rng);
+      if (p > 0.99) return std::numeric_limits<Scalar>::quiet_NaN();
+      if (p > 0.98) return near(1.0);
+      return static_cast<Scalar>(reference + 1e-5 * u(rng));
+    };
+    Psmc<Scalar> a(gains, tc, near(1.0));
+    const int warm_up = std::uniform_int_distribution<int>(0, 300)(rng);
+    double r = centre;
+    for (int k = 0; k < warm_up; ++k) {
+      r = std::min(std::max(r + 2e-5 * u(rng) + (u(rng) > 0.995 ? 0.5 * width * u(rng) : 0.0), centre - width),
+                   centre + width);
+      (void)a.step(measurement(r), static_cast<Scalar>(r));
+    }
+    const bool mirror = u(rng) > 0;
+    const double quanta = 0.2 * binade / (2 * ulp);
+    double s = 2 * ulp * std::floor(quanta * u(rng));
+    if (mirror) s += 3 * binade;
+    const Scalar offset = static_cast<Scalar>(s);
+    ASSERT_EQ(static_cast<double>(offset), s);
+    Psmc<Scalar> b = a;
+    ASSERT_TRUE(b.shift(offset));
+    ASSERT_EQ(b.proxy(), a.proxy() - offset);
+    ASSERT_EQ(b.torque(), a.torque());
+    for (int k = 0; k < 100; ++k) {
+      r = std::min(std::max(r + 2e-5 * u(rng) + (u(rng) > 0.995 ? 0.5 * width * u(rng) : 0.0), centre - width),
+                   centre + width);
+      const Scalar ref = static_cast<Scalar>(r);
+      const Scalar theta = measurement(r);
+      const PsmcSample<Scalar> sa = a.step(theta, ref);
+      const PsmcSample<Scalar> sb = b.step(theta - offset, ref - offset);  // exact: the same grid
+      ASSERT_EQ(sb.tau, sa.tau) << "e=" << e << " s=" << s << " k=" << k;
+      ASSERT_EQ(sb.proxy, sa.proxy - offset);
+      ASSERT_EQ(sb.sigma, sa.sigma);
+      ASSERT_EQ(sb.status, sa.status);
+      ASSERT_EQ(sb.saturated, sa.saturated);
+      ASSERT_LE(std::fabs(sb.tau), gains.F);
+      saturated += sa.saturated;
+      ++bitwise;
+    }
+    // Into a finer frame: s = 2^e maps [2^e, 2^(e+1)) to [0, 2^e).
+    Psmc<Scalar> c = a;
+    const Scalar fine = static_cast<Scalar>(binade);
+    ASSERT_TRUE(c.shift(fine));
+    Scalar theta = measurement(r);
+    if (!std::isfinite(theta)) theta = static_cast<Scalar>(r);
+    const Scalar ref = static_cast<Scalar>(r);
+    const PsmcSample<Scalar> sa = a.step(theta, ref);
+    const PsmcSample<Scalar> sc = c.step(theta - fine, ref - fine);
+    ASSERT_EQ(sc.tau, sa.tau);
+    ASSERT_EQ(sc.saturated, sa.saturated);
+  }
+  std::printf("[ shift ] PSMC %s: %ld instances, %ld samples bit for bit (%ld saturated)\n",
+              std::is_same_v<Scalar, float> ? "float" : "double", instances, bitwise, saturated);
+  EXPECT_GT(saturated, bitwise / 20);
+  EXPECT_LT(saturated, bitwise / 2);
+}
+
+TEST(Psmc, ShiftIsARelabellingBitForBit) {
+  check_psmc_shift<double>(arms::test::scaled(300), arms::test::kSeed + 81);
+  check_psmc_shift<float>(arms::test::scaled(300), arms::test::kSeed + 82);
+}
+
+TEST(Psmc, ShiftIsRefusedWhenInexactAndChangesNothing) {
+  Psmc<float> p(arms::tune_psmc(0.02f, 60.0f, 0.0f, 20.0f), 0.00025f, 1.0f + std::numeric_limits<float>::epsilon());
+  EXPECT_FALSE(p.shift(1024.0f));
+  EXPECT_FALSE(p.shift(std::numeric_limits<float>::quiet_NaN()));
+  EXPECT_EQ(p.proxy(), 1.0f + std::numeric_limits<float>::epsilon());
+  EXPECT_TRUE(p.can_shift(1.0f));
+  EXPECT_TRUE(p.shift(1.0f));
+  EXPECT_EQ(p.proxy(), std::numeric_limits<float>::epsilon());
+  EXPECT_EQ(p.reference(), std::numeric_limits<float>::epsilon());
+}
