@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <ostream>
@@ -438,3 +440,58 @@ TEST(BoardConversionEncoder, HomingThroughRawCountsAndAngles) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- the moving frame (the wheel)
+
+// A wheel driving back and forth at up to 60 rad/s (100 s of 4 kHz reads) through a 16-bit counter that wraps every 2^16
+// counts, read by the unwrapper, converted with the frame's offset n Q (Q = 4 rad, re-based as
+// the robot controller does when |angle - offset| passes Q): the unwrapped count is the true
+// count across every wrap and every shift (the counter arithmetic never sees the frame), and the
+// re-based float angle is the true re-based angle (long double oracle) correctly rounded, to
+// half an ulp of the re-based value plus 1e-9 rad (the double evaluation), so it keeps the float
+// resolution of a value below 4 rad instead of that of the total angle. angle_to_count with the offset inverts it to the
+// counts a float ulp spans.
+TEST(BoardConversionFrame, ReBasedAnglesStayExactAcrossCounterWrapsAndShifts) {
+  MotorChannel<float> ch = example_channel<double>().cast<float>();
+  ch.counter_bits = 16;
+  ch.gear_ratio = 1.0f;        // a direct-drive wheel: 2^20 counts per wheel turn
+  ch.angle_offset = 0.125f;
+  std::mt19937_64 rng(arms::test::kSeed + 91);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const long double counts_per_rad = static_cast<long double>(ch.counts_per_rev) / (2.0L * 3.14159265358979323846264338327950288L);
+  EncoderUnwrapper unwrapper(ch.counter_bits);
+  std::int64_t count = 0;
+  unwrapper.reset(arms::io::count_to_raw(ch, count), count);
+  std::int64_t shifts = 0;
+  const double q = 4.0;
+  double worst_ulps = 0;
+  long wraps = 0;
+  double speed = 0;
+  for (long k = 0; k < arms::test::scaled(400000); ++k) {
+    speed = std::min(std::max(speed + 0.5 * u(rng), -60.0), 60.0);  // rad/s, a random walk
+    const std::int64_t step = static_cast<std::int64_t>(std::llround(static_cast<long double>(speed) * 0.00025L * counts_per_rad));
+    ASSERT_LT(std::llabs(step), std::int64_t{1} << 15);  // less than half the counter per read
+    const std::uint32_t before = arms::io::count_to_raw(ch, count);
+    count += step;
+    const std::uint32_t raw = arms::io::count_to_raw(ch, count);
+    wraps += (step > 0 && raw < before) || (step < 0 && raw > before);
+    const arms::io::EncoderReading reading = unwrapper.update(raw);
+    ASSERT_EQ(reading.count, count) << "k=" << k;
+    const double offset = static_cast<double>(shifts) * q;
+    const float rebased = arms::io::count_to_angle(ch, reading.count, offset);
+    const long double exact = static_cast<long double>(count) / counts_per_rad + 0.125L - offset;
+    const long double ulp = static_cast<long double>(std::numeric_limits<float>::epsilon()) *
+                            std::max(std::fabs(exact), 1e-30L);
+    const long double error = std::fabs(static_cast<long double>(rebased) - exact);
+    worst_ulps = std::max(worst_ulps, static_cast<double>(error / ulp));
+    ASSERT_LE(error, ulp / 2 + 1e-9L) << "k=" << k;
+    // The inverse, to the counts one float ulp spans (plus the rounding to a count).
+    const long double spanned = ulp * counts_per_rad;
+    ASSERT_LE(std::fabs(static_cast<long double>(arms::io::angle_to_count(ch, rebased, offset) - count)),
+              spanned + 1.0L);
+    if (std::fabs(rebased) >= 4.0f) shifts += rebased > 0 ? 1 : -1;  // the frame moves on
+  }
+  std::printf("[ frame ] %ld counter wraps, %lld net shifts: re-based angle within %.3f ulps (of itself)\n", wraps,
+              static_cast<long long>(shifts), worst_ulps);
+  EXPECT_GT(wraps, 100);
+}
