@@ -193,12 +193,39 @@ TEST(RobotParameters, StartAnglesAreChecked) {
   EXPECT_EQ(arms::robot::validate(p, start).error, arms::robot::RobotConfigError::kDecimationInvalid);
 }
 
+// The wheel frame: 0 (off, the default) or a power of two in [2 T vmax, continuous_range() / 4]
+// (float: 26 rad / 4 = 6.5, so 4 is the largest; 2 T vmax = 0.063 rad, so 0.125 the smallest)
+// for a wheel without angle limits.
+TEST(RobotParameters, WheelFrameIsOffOrAPowerOfTwoInItsRange) {
+  using E = arms::robot::RobotConfigError;
+  auto p = arms::robot::arms_robot<float>();
+  EXPECT_EQ(p.wheel_frame, 0.0f);
+  const auto error_with = [&](float q) {
+    auto c = p;
+    c.wheel_frame = q;
+    return arms::robot::validate(c).error;
+  };
+  for (const float q : {4.0f, 2.0f, 1.0f, 0.125f}) EXPECT_EQ(error_with(q), E::kNone) << q;
+  for (const float q : {8.0f, 3.0f, 0.0625f, -4.0f, std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity()}) {
+    EXPECT_EQ(error_with(q), E::kWheelFrameInvalid) << q;
+  }
+  auto limited = p;
+  limited.wheel_frame = 4.0f;
+  limited.joints[arms::robot::kWheelIndex].limits.angle_max = 20.0f;
+  EXPECT_EQ(arms::robot::validate(limited).error, E::kWheelFrameInvalid);
+  auto d = arms::robot::arms_robot<double>();
+  d.wheel_frame = 1 << 28;  // double: continuous_range() is 3.5e9 rad
+  EXPECT_TRUE(arms::robot::validate(d).ok());
+}
+
 // Every error has its own description.
 TEST(RobotParameters, EveryErrorHasADescription) {
   using E = arms::robot::RobotConfigError;
   std::set<std::string> seen;
   for (const E e : {E::kNone, E::kNotConfigured, E::kDecimationInvalid, E::kJointInvalid, E::kKinematicsInvalid,
-                    E::kEncoderCheckInvalid, E::kStaleCheckInvalid, E::kKinematicsLimitsWider, E::kStartNotFinite}) {
+                    E::kEncoderCheckInvalid, E::kStaleCheckInvalid, E::kKinematicsLimitsWider, E::kStartNotFinite,
+                    E::kWheelFrameInvalid}) {
     const std::string text = to_string(e);
     EXPECT_NE(text, "unknown error");
     EXPECT_TRUE(seen.insert(text).second) << text;
