@@ -10,11 +10,14 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "arms/control/joint_controller.hpp"
+#include "arms/io/board_conversion.hpp"
 #include "arms/robot/robot_controller.hpp"
 #include "arms/sim/joint_plant.hpp"
 #include "support/allocation_counter.hpp"
@@ -300,3 +303,174 @@ TEST(RobotController, NoHeapPerSample) {
 }
 
 }  // namespace
+
+// ---- The float wheel that drives forever (RobotParameters::wheel_frame, robot_controller.hpp) ----
+
+namespace wheel_drive {
+
+// The wheel's speed command, rad/s: a slow sine with reversals (-25 .. 45 rad/s) and a faster
+// ripple, faded in over the first second from rest (at most about 30 rad/s^2: feasible, so the
+// QP passes it), and with `steps` speed steps of +10 rad/s during every other 13 s (a kink in
+// the angle command: the QP and the no-overshoot lookahead bend it). Its integral, in double, is
+// the wheel angle command.
+double speed(double t, bool steps) {
+  constexpr double kPi = 3.141592653589793;
+  const double fade = t < 1.0 ? 0.5 * (1.0 - std::cos(kPi * t)) : 1.0;
+  const double step = (steps && static_cast<long>(t / 13.0) % 2 == 1) ? 10.0 : 0.0;
+  return fade * (10.0 + 35.0 * std::sin(2 * kPi * t / 20.0) + 5.0 * std::sin(2 * kPi * t / 1.7)) + step;
+}
+
+struct Result {
+  double travel = 0;           // rad, sum of |reference increments|
+  double max_ref_gap = 0;      // rad, max |theta_ref total - theta_cmd total, 2 samples earlier|
+  double worst_ulps = 0;       // (I2)-(I3) on the re-based reference, ulps of S_k
+  double max_abs_ref = 0;      // rad, the largest |re-based reference|
+  std::int64_t shifts = 0;     // net shifts
+  long shift_events = 0;
+  std::vector<double> wheel;   // the plant's wheel angle every 1000 periods (total, rad)
+  double final_wheel = 0;
+};
+
+// One closed-loop run: RobotController<Scalar> (wheel_frame q; 0 = absolute angles), the 12
+// mock joints in double (the physical world), the wheel measured through a 24-bit encoder
+// counter (2^20 counts per turn), unwrapped and converted with the frame's offset.
+template <typename Scalar>
+void drive(long periods, Scalar q, bool steps, Result& out) {
+  auto p = arms::robot::arms_robot<Scalar>();
+  p.wheel_frame = q;
+  ASSERT_TRUE(arms::robot::validate(p).ok());
+  const Angles sd = standing_angles();
+  std::array<Scalar, kJointCount> start{};
+  for (std::size_t j = 0; j < kJointCount; ++j) start[j] = static_cast<Scalar>(sd[j]);
+  arms::robot::RobotController<Scalar> robot(p, start);
+  ASSERT_TRUE(robot.config().ok());
+  Plants plants(sd);
+  arms::io::MotorChannel<Scalar> encoder;
+  encoder.gear_ratio = Scalar(1);
+  encoder.counter_bits = 24;
+  const long double counts_per_rad = static_cast<long double>(encoder.counts_per_rev) /
+                                     (2.0L * 3.14159265358979323846264338327950288L);
+  arms::io::EncoderUnwrapper unwrapper(encoder.counter_bits);
+  unwrapper.reset(arms::io::count_to_raw(encoder, 0), 0);
+  auto cmd = command_for(sd).cast<Scalar>();
+  const double t = 0.0005;
+  const double w = static_cast<double>(sd[11]);
+  const auto& lim = p.joints[arms::robot::kWheelIndex].limits;
+  const double tv = t * static_cast<double>(lim.velocity_max);
+  const double t2a = t * t * static_cast<double>(lim.acceleration_max);
+  const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  double total_cmd = w;
+  double cmd1 = w;  // the command 1 and 2 samples ago (the reference lags by 2)
+  double cmd2 = w;
+  double r1 = w;    // the last two re-based references, in double (re-based exactly on a shift)
+  double r2 = w;
+  double prev_total_ref = w;
+  arms::robot::ServoOutput<Scalar> servo;
+  for (long k = 0; k < periods; ++k) {
+    const double time = static_cast<double>(k) * t;
+    total_cmd += t * speed(time, steps);
+    cmd.wheel_angle = static_cast<Scalar>(total_cmd - robot.wheel_offset());
+    const arms::robot::ReferenceFrame<Scalar>& frame = robot.update(cmd);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      ASSERT_EQ(frame.faults[j] & fault::kFaultBits, 0u) << "k=" << k << " motor " << j;
+    }
+    const double shift = static_cast<double>(robot.wheel_shift());
+    if (shift != 0.0) {
+      r1 -= shift;
+      r2 -= shift;
+      ++out.shift_events;
+    }
+    const double r = static_cast<double>(frame.current[arms::robot::kWheelIndex]);
+    const double scale = std::max({1.0, std::fabs(r), std::fabs(r1), std::fabs(r2), tv, t2a});
+    const double step = r - r1;
+    const double curv = (r - r1) - (r1 - r2);
+    const double excess = std::max({-tv - step, step - tv, -t2a - curv, curv - t2a}) / (eps * scale);
+    out.worst_ulps = std::max(out.worst_ulps, excess);
+    ASSERT_LE(excess, 16.0) << "k=" << k;
+    out.max_abs_ref = std::max(out.max_abs_ref, std::fabs(r));
+    r2 = r1;
+    r1 = r;
+    const double total_ref = r + robot.wheel_offset();
+    out.travel += std::fabs(total_ref - prev_total_ref);
+    prev_total_ref = total_ref;
+    out.max_ref_gap = std::max(out.max_ref_gap, std::fabs(total_ref - cmd2));
+    cmd2 = cmd1;
+    cmd1 = total_cmd;
+    for (int i = 0; i < 2; ++i) {
+      const Angles physical = plants.angles();
+      std::array<Scalar, kJointCount> m{};
+      for (std::size_t j = 0; j < kJointCount; ++j) m[j] = static_cast<Scalar>(physical[j]);
+      const std::int64_t count =
+          static_cast<std::int64_t>(std::llround(static_cast<long double>(physical[11]) * counts_per_rad));
+      const arms::io::EncoderReading reading = unwrapper.update(arms::io::count_to_raw(encoder, count));
+      ASSERT_EQ(reading.count, count);
+      m[11] = arms::io::count_to_angle(encoder, reading.count, robot.wheel_offset());
+      robot.control(m, servo);
+      ASSERT_EQ(servo.any & fault::kFaultBits, 0u) << "k=" << k;
+      Angles tau{};
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        ASSERT_LE(std::fabs(servo.tau[j]), p.joints[j].limits.torque_max);
+        tau[j] = static_cast<double>(servo.tau[j]);
+      }
+      plants.step(tau);
+    }
+    if (k % 1000 == 0) out.wheel.push_back(plants.joints[11].angle());
+  }
+  out.shifts = robot.wheel_shift_count();
+  out.final_wheel = plants.joints[11].angle();
+}
+
+}  // namespace wheel_drive
+
+// A float robot drives its wheel closed loop on the mock joints for 30 s of 2 kHz periods by
+// default (60000 samples, about 800 rad of travel: an absolute float wheel stalls at 26 rad),
+// the full hour with --arms-scale=120 (7.2 million samples). With the wheel frame (Q = 4 rad):
+// no fault bit on any motor, no stall (the reference follows the command), (I2)-(I3) on the
+// wheel's re-based reference to 16 ulps of S_k, and the wheel angle against a double run of the
+// same commands (absolute angles, no frame) stated. Two command streams: feasible (the accuracy
+// statement) and with speed steps (the QP and the lookahead at work; there the float run's
+// no-overshoot margins, which scale with eps |angle|, make it lag the double one for a while).
+void drive_and_compare(bool steps) {
+  const long periods = 60000 * arms::test::scaled(1);
+  wheel_drive::Result f;
+  wheel_drive::Result d;
+  ASSERT_NO_FATAL_FAILURE(wheel_drive::drive<float>(periods, 4.0f, steps, f));
+  ASSERT_NO_FATAL_FAILURE(wheel_drive::drive<double>(periods, 0.0, steps, d));
+  double max_gap = 0;
+  for (std::size_t i = 0; i < f.wheel.size(); ++i) max_gap = std::max(max_gap, std::fabs(f.wheel[i] - d.wheel[i]));
+  std::printf("[ wheel ] %s, %.0f s (%ld periods), float with a 4 rad frame: travel %.0f rad, %lld net shifts (%ld in "
+              "all), |re-based reference| <= %.3f rad, (I2)-(I3) worst %.2f ulps of S_k, reference within %.3g rad of "
+              "the command; wheel angle float - double: max %.2e rad, at the end %.2e rad (double: reference within "
+              "%.3g rad of the command)\n",
+              steps ? "speed steps" : "feasible", static_cast<double>(periods) * 0.0005, periods, f.travel,
+              static_cast<long long>(f.shifts), f.shift_events, f.max_abs_ref, f.worst_ulps, f.max_ref_gap, max_gap,
+              std::fabs(f.final_wheel - d.final_wheel), d.max_ref_gap);
+  EXPECT_GT(f.travel, 100.0);
+  EXPECT_GT(f.shift_events, 20);
+  EXPECT_LT(f.max_abs_ref, 4.0 + 0.04);  // Q + T vmax
+  EXPECT_LT(f.max_ref_gap, steps ? 1.0 : 1e-3);
+  EXPECT_LT(max_gap, steps ? 1.0 : 1e-3);
+}
+
+TEST(RobotController, FloatWheelDrivesForeverInItsMovingFrame) { drive_and_compare(false); }
+TEST(RobotController, FloatWheelDrivesForeverThroughSpeedSteps) { drive_and_compare(true); }
+
+// Off by default: a float robot keeps absolute wheel angles (no shift, as before) and still
+// reports a command beyond its resolution range; a double robot never shifts either.
+TEST(RobotController, WheelFrameIsOffByDefault) {
+  const auto p = arms::robot::arms_robot<float>();
+  const Angles sd = standing_angles();
+  std::array<float, kJointCount> start{};
+  for (std::size_t j = 0; j < kJointCount; ++j) start[j] = static_cast<float>(sd[j]);
+  arms::robot::RobotController<float> robot(p, start);
+  auto cmd = command_for(sd).cast<float>();
+  for (int k = 0; k < 2000; ++k) {
+    cmd.wheel_angle = 0.01f * static_cast<float>(k);  // 20 rad/s to 20 rad
+    (void)robot.update(cmd);
+  }
+  EXPECT_EQ(robot.wheel_shift_count(), 0);
+  EXPECT_EQ(robot.wheel_offset(), 0.0);
+  EXPECT_GT(robot.trajectory().frame().current[arms::robot::kWheelIndex], 18.0f);
+  cmd.wheel_angle = 30.0f;
+  EXPECT_TRUE(robot.update(cmd).faults[arms::robot::kWheelIndex] & fault::kBeyondResolution);
+}
