@@ -62,6 +62,8 @@ inline constexpr FaultMask kNotConfigured = 1u << 14;
 inline constexpr FaultMask kEncoderLost = 1u << 15;
 //! The reference of a continuous joint (the wheel) is beyond its resolution range: it can no longer
 //! be moved by the rate limits (see RobotParameters::continuous_range()); the command is held.
+//! With the wheel's moving frame (RobotParameters::wheel_frame) the re-based reference stays far
+//! below that range and this is only raised by a command beyond it.
 inline constexpr FaultMask kBeyondResolution = 1u << 16;
 
 //! The bits that mean something went wrong (not informational).

@@ -29,7 +29,9 @@ struct RobotCommand {
   Vector3 arm3 = Vector3::Zero();  ///< Arm 3's foot, m
   Vector3 arm4 = Vector3::Zero();  ///< Arm 4's end-effector point, m (reachable: on the arm's sphere)
   //! theta_w, the active wheel's angle command, rad (the integral of the
-  //! wheel rate; unbounded: use double, or rebase it, for long drives in float).
+  //! wheel rate; unbounded: for long drives in float turn on the wheel's moving
+  //! frame, RobotParameters::wheel_frame, and give it relative to
+  //! RobotController::wheel_offset()).
   Scalar wheel_angle = Scalar(0);
 
   //! true when every component is finite.

@@ -162,7 +162,8 @@ struct RobotParameters {
   //! wheel), rad: the largest |angle| at which T^2 min(|amin|, amax) is still 16 ulps, the rule
   //! JointLimits::validate() applies to finite limits (kBelowResolution). Beyond it the rate
   //! limits cannot move the reference any more (it would stall). Double: about 3.5e9 rad; float:
-  //! about 26 rad (4 wheel turns), so a float controller must rebase a driving wheel's angle.
+  //! about 26 rad (4 wheel turns), so a float controller re-bases a driving wheel's angle
+  //! (wheel_frame).
   //! +inf for a joint with finite limits (validate() already holds it to the rule).
   [[nodiscard]] Scalar continuous_range(std::size_t j) const noexcept {
     const JointLimits<Scalar>& l = joints[j].limits;
