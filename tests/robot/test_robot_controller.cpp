@@ -474,3 +474,36 @@ TEST(RobotController, WheelFrameIsOffByDefault) {
   cmd.wheel_angle = 30.0f;
   EXPECT_TRUE(robot.update(cmd).faults[arms::robot::kWheelIndex] & fault::kBeyondResolution);
 }
+
+// The pieces: only an unlimited motor shifts (limited ones are refused, state unchanged), and
+// only exactly; both halves re-base the same angles.
+TEST(RobotController, OnlyTheUnlimitedWheelShiftsAndOnlyExactly) {
+  const auto p = arms::robot::arms_robot<float>();
+  const Angles sd = standing_angles();
+  std::array<float, kJointCount> start{};
+  for (std::size_t j = 0; j < kJointCount; ++j) start[j] = static_cast<float>(sd[j]);
+  start[arms::robot::kWheelIndex] = 4.5f;
+  arms::robot::RobotTrajectory<float> trajectory(p, start);
+  arms::robot::RobotServo<float> servo(p, start);
+  for (std::size_t j = 0; j < arms::robot::kWheelIndex; ++j) {
+    EXPECT_FALSE(trajectory.can_shift(j, 0.25f));
+    EXPECT_FALSE(trajectory.shift(j, 0.25f));
+    EXPECT_FALSE(servo.shift(j, 0.25f));
+    EXPECT_EQ(trajectory.frame().current[j], start[j]);
+    EXPECT_EQ(servo.psmc(j).proxy(), start[j]);
+  }
+  EXPECT_FALSE(trajectory.shift(arms::robot::kWheelIndex, 1024.0f));  // 4.5 - 1024 is exact, but beyond R
+  EXPECT_FALSE(servo.shift(arms::robot::kWheelIndex, std::numeric_limits<float>::quiet_NaN()));
+  EXPECT_TRUE(trajectory.shift(arms::robot::kWheelIndex, 4.0f));
+  EXPECT_TRUE(servo.shift(arms::robot::kWheelIndex, 4.0f));
+  EXPECT_EQ(trajectory.frame().current[arms::robot::kWheelIndex], 0.5f);
+  EXPECT_EQ(trajectory.joint_command()[arms::robot::kWheelIndex], 0.5f);
+  EXPECT_EQ(servo.psmc(arms::robot::kWheelIndex).proxy(), 0.5f);
+  // 0.5 + 1e-7 - 4 is not a float: refused.
+  arms::robot::RobotServo<float> other(p, [&] {
+    auto s = start;
+    s[arms::robot::kWheelIndex] = 0.5f + 1e-7f;
+    return s;
+  }());
+  EXPECT_FALSE(other.can_shift(arms::robot::kWheelIndex, 4.0f));
+}
