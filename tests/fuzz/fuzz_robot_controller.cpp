@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Fuzz target: the whole robot controller (robot/robot_controller.hpp) with the ARMS parameters
-// in either trajectory mode, any start angles near the limits, and any sequence of commands
+// in either trajectory mode, with or without the wheel's moving frame, any start angles near the limits, and any sequence of commands
 // (targets near the standing pose, far, raw bit patterns, NaN/inf) and encoder readings (near
 // the references, raw, NaN/inf, jumps). The promise checked: every torque is finite and within
 // min(F, torque_max) of its motor; every reference is finite and inside the joint's angle
@@ -24,6 +24,7 @@ void run(Input& in) {
   if (how & 1) {
     for (auto& j : params.joints) j.mode = arms::TrajectoryMode::kPaper;
   }
+  if (how & 2) params.wheel_frame = Scalar(4);  // the wheel's moving frame: shifts by +-4 rad
   typename Controller::Angles measured{};
   for (std::size_t j = 0; j < measured.size(); ++j) {
     const auto& l = params.joints[j].limits;
