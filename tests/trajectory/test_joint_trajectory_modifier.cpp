@@ -507,10 +507,10 @@ Scalar random_command(std::mt19937_64& rng, Scalar previous, double centre, doub
 // for random states (random command histories near 1.5 2^e) and random shifts that keep every
 // angle on the same rounding grid: s a random multiple of 2 ulps of the binade [2^e, 2^(e+1))
 // that keeps the window inside it, or that maps it onto its mirror (-2^(e+1), -2^e]. In
-// kNoOvershoot the same until the first sample whose step the target lookahead bounds (its
-// rounding margins scale with |angle|, by design); after that the re-based run stays within a
-// few ulps per sample of the un-shifted one. The oracle is an independent modifier that never
-// shifts, fed the un-shifted commands; the re-based run gets the commands minus s (exact).
+// kNoOvershoot the same, except that the first difference may come on a sample where the target
+// lookahead ran (its rounding margins scale with |angle|, by design; the comparison of that
+// instance stops there). The oracle is an independent modifier that never shifts, fed the
+// un-shifted commands; the re-based run gets the commands minus s (exact).
 template <typename Scalar>
 void check_shift_is_a_relabelling(TrajectoryMode mode, long instances, std::uint64_t seed) {
   const JointLimits<Scalar> lim = arms::robot::arms_joint("theta_w")->limits.template cast<Scalar>();

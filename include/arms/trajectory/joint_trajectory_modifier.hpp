@@ -83,7 +83,8 @@
 //!    when every angle of both runs rounds on the same grid (s a multiple of
 //!    2 ulps of the angles, both runs inside binades of equal ulp), the samples
 //!    after shift(s) equal the un-shifted run's minus s, bit for bit; in
-//!    kNoOvershoot they do until the lookahead bounds a step. A shift into a
+//!    kNoOvershoot they do up to the first sample on which the target lookahead
+//!    runs with margins that round differently. A shift into a
 //!    finer frame (the robot's) rounds theta_ref[k-1] + u more finely: the
 //!    re-based run is then the more accurate one, not a bit copy.
 //!    (tests/trajectory/test_joint_trajectory_modifier.cpp, "Shift" tests.)
