@@ -84,6 +84,9 @@ struct ModelOptions {
   std::string extra_torso;      ///< MJCF inserted into the torso body
   std::string extra_arm4_link;  ///< MJCF inserted into Arm 4's link body (e.g. a gripper site)
   std::string extra_equality;   ///< MJCF inserted into <equality>
+  //! The floor plane's orientation (world from course frame): identity = level ground; a rotation about y
+  //! by -slope makes the floor an incline rising along +x (the terrain experiments, experiments.hpp).
+  Eigen::Matrix3d floor_rotation = Eigen::Matrix3d::Identity();
 };
 
 //! The motor joints' names in robot::Joint order (Table I's names), as in the model.
@@ -171,8 +174,8 @@ inline constexpr const char* kVisual = " contype=\"0\" conaffinity=\"0\" group=\
     << o.extra_assets << "</asset>\n"
     << "<worldbody>\n"
     << "<light pos=\"0 -1 3\" dir=\"0 0.3 -1\" directional=\"true\" diffuse=\"0.8 0.8 0.8\"/>\n"
-    << "<geom name=\"floor\" type=\"plane\" size=\"10 10 0.1\" material=\"grid\" contype=\"1\" conaffinity=\"3\" "
-       "condim=\"3\" friction=\""
+    << "<geom name=\"floor\" type=\"plane\" size=\"10 10 0.1\" quat=\"" << detail::quat(o.floor_rotation)
+    << "\" material=\"grid\" contype=\"1\" conaffinity=\"3\" condim=\"3\" friction=\""
     << num(o.friction) << " 0.005 0.0001\"/>\n"
     << "<body name=\"torso\" pos=\"0 0 " << num(start_height) << "\">\n"
     << "<freejoint name=\"torso\"/>\n"

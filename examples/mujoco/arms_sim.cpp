@@ -34,7 +34,7 @@ using arms::mujoco::RunOptions;
 
 constexpr const char* kUsage =
     "usage: arms_sim --experiment NAME --output-dir DIR [options]\n"
-    "  --experiment NAME        stand, exp2, exp3 or exp6 (those built: see docs/simulation.md)\n"
+    "  --experiment NAME        stand, exp2, exp3, exp6 or exp4 (those built: see docs/simulation.md)\n"
     "  --output-dir DIR         where summary.json, log.csv, arms.xml and the figures go (created)\n"
     "  --duration S             cut the scenario short after S seconds (>= 0)\n"
     "  --mass-scale X           every link mass times X (0.1..10, default 1)\n"
@@ -43,6 +43,7 @@ constexpr const char* kUsage =
     "  --trajectory-mode M      paper or no-overshoot (default)\n"
     "  --seed N                 perturbs joint friction and damping by up to +-20 % and the start pose by\n"
     "                           up to 2 mm (default 1; 0: no perturbation)\n"
+    "  --slope-deg X            exp4: the incline, deg (0..15, default 10)\n"
     "  --no-render              no filmstrip\n"
     "  --help                   this text\n";
 
@@ -125,6 +126,8 @@ int parse(int argc, char** argv, RunOptions& o) {
       const auto res = std::from_chars(value.data(), end, seed);
       if (value.empty() || res.ec != std::errc() || res.ptr != end) return bad("--seed: '" + value + "' is not a non-negative integer");
       o.seed = seed;
+    } else if (arg == "--slope-deg") {
+      r = number("--slope-deg", 0.0, 15.0, o.slope_deg);
     } else if (arg == "--no-render") {
       if (has_value) return bad("--no-render takes no value");
       o.render = false;
@@ -135,6 +138,7 @@ int parse(int argc, char** argv, RunOptions& o) {
   }
   if (!have_experiment) return bad("--experiment is required");
   if (!have_dir) return bad("--output-dir is required");
+  if (!std::isnan(o.slope_deg) && o.experiment != "exp4") return bad("--slope-deg applies to exp4 only");
   return -1;
 }
 
@@ -170,7 +174,9 @@ bool write_summary(const std::string& path, const arms::mujoco::Summary& s) {
   std::fprintf(f, "  \"reference_limit_violations\": %ld,\n", s.reference_limit_violations);
   std::fprintf(f, "  \"torque_limit_violations\": %ld,\n", s.torque_limit_violations);
   std::fprintf(f, "  \"fault_bits\": %u,\n", static_cast<unsigned>(s.fault_bits));
-  std::fprintf(f, "  \"controller_ns_median\": %s\n", json_number(s.controller_ns_median).c_str());
+  std::fprintf(f, "  \"controller_ns_median\": %s,\n", json_number(s.controller_ns_median).c_str());
+  std::fprintf(f, "  \"terrain\": \"%s\",\n", s.terrain.c_str());  // the experiments' text: no quotes or backslashes
+  std::fprintf(f, "  \"progress_m\": %s\n", json_number(s.progress_m).c_str());
   std::fprintf(f, "}\n");
   return std::fclose(f) == 0;
 }

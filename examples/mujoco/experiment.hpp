@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,11 @@ struct RunOptions {
   bool paper_mode = false;  ///< --trajectory-mode paper (default no-overshoot)
   std::uint64_t seed = 1;
   bool render = true;
+  //! The terrain experiments' options (NaN / 0: the experiment's default; arms_sim refuses them elsewhere).
+  double slope_deg = std::numeric_limits<double>::quiet_NaN();       ///< exp4 (default 10), exp7's lawn (8)
+  double step_mm = std::numeric_limits<double>::quiet_NaN();         ///< exp7 (default 80)
+  double block_height_mm = std::numeric_limits<double>::quiet_NaN();  ///< exp5 (default 50)
+  std::uint64_t block_seed = 1;                                       ///< exp5's layout
 };
 
 //! A planned torso pose in the ground plane at time t.
@@ -84,6 +90,13 @@ struct Experiment {
   //! 0.18 m lever = 0.2 kg m^2; with M = 0.05 the loop's damping is too low for that load and Arm 1
   //! rings in a +-30 mrad, 3 Hz limit cycle while driving, theta11 up to 92 % of F).
   std::array<double, robot::kJointCount> psmc_inertia{{0.2, 0.2}};
+  //! The terrain (summary.json's `terrain`): "flat", or what the terrain experiments build, with their options.
+  std::string terrain = "flat";
+  //! Terrain criteria in the course frame (x along the course from the torso's start, m; NaN: none):
+  //! the torso must get to x >= reach_x at some time (the top of a slope, past the blocks) and end at
+  //! x <= end_x_max (back at the bottom, back on the starting side of a step).
+  double reach_x = std::numeric_limits<double>::quiet_NaN();
+  double end_x_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! Everything summary.json reports (the keys of docs/simulation.md, in order).
@@ -99,6 +112,10 @@ struct Summary {
   long reference_limit_violations = 0, torque_limit_violations = 0;
   std::uint32_t fault_bits = 0;
   double controller_ns_median = 0.0;
+  std::string terrain = "flat";  ///< Experiment::terrain
+  //! How far along the planned course the torso got, m: the arc length of the planned torso path up to
+  //! the planned point the torso was last matched to (course_progress()).
+  double progress_m = 0.0;
   // Not in summary.json (the log and the docs use them).
   double max_torque_fraction[robot::kJointCount] = {};
   bool torso_touched_ground = false;
@@ -136,6 +153,47 @@ inline std::vector<PlannedPose> plan_path(const motion::Scenario& scenario, cons
   }
   return out;
 }
+
+//! Progress along a planned path: the path resampled every `spacing` m of arc length (the plan's stops
+//! collapse to one point), and the torso matched, forwards only, to the nearest point at most `window` m
+//! of arc ahead of its last match (ties: the nearer in arc length). So a course that comes back on itself
+//! (up a slope and down again) is followed leg by leg: the far leg is out of the window until the torso
+//! gets to the turn. The progress is exact to within the spacing plus, at a turn-back, the window.
+class CourseTracker {
+ public:
+  explicit CourseTracker(const std::vector<PlannedPose>& planned, double spacing = 0.005, double window = 0.03)
+      : window_(window) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+      if (i > 0) s += std::hypot(planned[i].x - planned[i - 1].x, planned[i].y - planned[i - 1].y);
+      if (points_.empty() || s - points_.back().s >= spacing) points_.push_back({planned[i].x, planned[i].y, s});
+    }
+    if (!planned.empty() && s > points_.back().s) points_.push_back({planned.back().x, planned.back().y, s});
+    if (points_.empty()) points_.push_back({0.0, 0.0, 0.0});
+  }
+  void update(double x, double y) noexcept {
+    std::size_t best = i_;
+    double d_best = std::hypot(x - points_[i_].x, y - points_[i_].y);
+    for (std::size_t j = i_ + 1; j < points_.size() && points_[j].s <= points_[i_].s + window_; ++j) {
+      const double d = std::hypot(x - points_[j].x, y - points_[j].y);
+      if (d < d_best) {
+        d_best = d;
+        best = j;
+      }
+    }
+    i_ = best;
+  }
+  [[nodiscard]] double progress() const noexcept { return points_[i_].s; }
+  [[nodiscard]] double length() const noexcept { return points_.back().s; }
+
+ private:
+  struct Point {
+    double x, y, s;
+  };
+  std::vector<Point> points_;
+  std::size_t i_ = 0;
+  double window_;
+};
 
 namespace detail {
 inline double yaw_of(const Eigen::Quaterniond& q) {
@@ -195,7 +253,9 @@ class Runner {
     world_.set_motor_angle(9, q4.q[0]);
     world_.set_motor_angle(10, q4.q[1]);
     world_.set_motor_angle(11, c0.wheel_angle);
-    world_.set_torso(Eigen::Vector3d(0.0, 0.0, e_.stance.height) + e_.start_offset, Eigen::Quaterniond::Identity());
+    // On the floor (course frame = the floor's frame: an incline's start pose is the level one turned with it).
+    const Eigen::Matrix3d& rg = e_.model.floor_rotation;
+    world_.set_torso(rg * (Eigen::Vector3d(0.0, 0.0, e_.stance.height) + e_.start_offset), Eigen::Quaterniond(rg));
     world_.forward();
     start_height_ = e_.stance.height;
     return true;
@@ -253,8 +313,14 @@ class Runner {
     const long periods = static_cast<long>(std::llround(t_end / T));
     std::vector<std::int64_t> cost;
     cost.reserve(static_cast<std::size_t>(periods));
-    const Eigen::Vector3d p0 = world_.torso_position();
-    const double yaw0 = detail::yaw_of(world_.torso_orientation());
+    // Every torso measure is taken in the course frame (the floor's: on an incline, height above it, tilt
+    // from its normal, distance along it).
+    const Eigen::Matrix3d rg_t = e_.model.floor_rotation.transpose();
+    const Eigen::Quaterniond qg_t(rg_t);
+    const Eigen::Vector3d p0 = rg_t * world_.torso_position();
+    const double yaw0 = detail::yaw_of(qg_t * world_.torso_orientation());
+    CourseTracker course(e_.planned);
+    double max_x = -1e9;
     double yaw_prev = yaw0, yaw_unwrapped = 0.0;
     double err2 = 0.0;
     long err_n = 0, sat = 0, sat_n = 0;
@@ -329,8 +395,10 @@ class Runner {
       }
       cost.push_back(ns);
       // Torso measures.
-      const Eigen::Quaterniond q = world_.torso_orientation();
-      const Eigen::Vector3d pos = world_.torso_position();
+      const Eigen::Quaterniond q = qg_t * world_.torso_orientation();
+      const Eigen::Vector3d pos = rg_t * world_.torso_position();
+      course.update(pos.x() - p0.x(), pos.y() - p0.y());
+      max_x = std::max(max_x, pos.x() - p0.x());
       const double yaw = detail::yaw_of(q);
       yaw_unwrapped += detail::wrap(yaw - yaw_prev);
       yaw_prev = yaw;
@@ -361,7 +429,9 @@ class Runner {
     }
     s.rms_tracking_error_rad = err_n > 0 ? std::sqrt(err2 / static_cast<double>(err_n)) : 0.0;
     s.torque_saturation_fraction = sat_n > 0 ? static_cast<double>(sat) / static_cast<double>(sat_n) : 0.0;
-    const Eigen::Vector3d p1 = world_.torso_position();
+    const Eigen::Vector3d p1 = rg_t * world_.torso_position();
+    s.terrain = e_.terrain;
+    s.progress_m = course.progress();
     s.distance_m = std::hypot(p1.x() - p0.x(), p1.y() - p0.y());
     s.heading_change_deg = yaw_unwrapped * 180.0 / kPi;
     // The plan at the same time (the run may be cut short).
@@ -385,6 +455,8 @@ class Runner {
     if (e_.has_object && !s.object_carried.value_or(false)) why += "object not carried; ";
     if (s.reference_limit_violations != 0) why += "reference limit violations; ";
     if (s.torque_limit_violations != 0) why += "torque limit violations; ";
+    if (std::isfinite(e_.reach_x) && !(max_x >= e_.reach_x)) why += "did not reach the far point of the course; ";
+    if (std::isfinite(e_.end_x_max) && !(p1.x() - p0.x() <= e_.end_x_max)) why += "did not come back; ";
     s.passed = why.empty();
     if (s.why_failed.empty()) s.why_failed = why;
     return s;

@@ -7,18 +7,21 @@
 //! figures are shared.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "arms/motion.hpp"
 #include "mujoco/experiment.hpp"
 
 namespace arms::mujoco {
 
-inline constexpr std::array<std::string_view, 4> kExperimentNames = {{"stand", "exp2", "exp3", "exp6"}};
+inline constexpr std::array<std::string_view, 5> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4"}};
 
 //! stand: stand up on Arms 1-3 from the resting pose, hold 2 s, stand down.
 inline bool build_stand(const RunOptions&, Experiment& e, std::string& error) {
@@ -172,12 +175,74 @@ inline bool build_exp6(const RunOptions& o, Experiment& e, std::string& error) {
   return true;
 }
 
+namespace detail {
+//! Fails (error set) when `scenario` is not statically stable with motion::kRequiredStabilityMargin,
+//! gravity along `gravity` (torso frame, stability.hpp's "On an incline").
+inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vector3d& gravity, const char* name,
+                              std::string& error) {
+  const motion::RobotModel model;
+  motion::StabilityOptions so;
+  so.gravity = gravity;
+  const motion::StabilityReport r = motion::check_stability(scenario, model, robot::arms_mass_properties(model.body), so);
+  if (r.ok()) return true;
+  char buf[200];
+  std::snprintf(buf, sizeof(buf), "%s scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", name,
+                r.worst_margin, motion::kRequiredStabilityMargin, r.worst_time);
+  error = buf;
+  return false;
+}
+}  // namespace detail
+
+//! exp4 (the paper's Exp. 4): up a slope by wheeled-legged walking (5 cycles), down it again by wheeled
+//! driving backwards with Arms 2 and 3 lifted (0.15 m/s, the walked distance). The slope (--slope-deg,
+//! 0-15, default 10) is the whole floor: a plane through the start rising along the course's x, the
+//! robot starting on it, its torso parallel to it. In the incline's frame the scenario is the flat-ground
+//! one (feet and wheel on the plane, the torso's attitude the slope's): only gravity turns, by the slope,
+//! towards the foot of the slope. Static stability is checked with gravity so turned (the weight's line
+//! through the support polygon on the incline). Not modelled: the transitions from level ground onto the
+//! slope and off it at the top (exp7's step is such an edge). Passing adds: the torso reaches 85 % of the
+//! climb (the top) and ends within 15 % of it from the start (the bottom).
+inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
+  e.name = "exp4";
+  const double slope_deg = std::isnan(o.slope_deg) ? 10.0 : o.slope_deg;
+  const double th = slope_deg * 3.14159265358979323846 / 180.0;
+  motion::WalkParameters up;
+  up.cycles = 5;
+  const motion::Generated walked = motion::walk(up);
+  if (!walked.ok()) {
+    error = "exp4 scenario: " + walked.message;
+    return false;
+  }
+  const std::vector<PlannedPose> walk_path = plan_path(walked.scenario, motion::RobotModel{}, up.stance);
+  const double climb = walk_path.back().x - walk_path.front().x;
+  motion::DriveParameters down;
+  down.v = -0.15;
+  down.cruise_time = std::max(0.0, climb / -down.v - down.ramp_time);  // each smoothstep ramp covers v ramp_time / 2
+  const motion::Generated g = motion::sequence({walked, motion::drive(down)}, 0.0);
+  if (!g.ok()) {
+    error = "exp4 scenario: " + g.message;
+    return false;
+  }
+  if (!detail::require_stability(g.scenario, Eigen::Vector3d(-std::sin(th), 0.0, -std::cos(th)), "exp4", error)) return false;
+  e.scenario = g.scenario;
+  e.stance = up.stance;
+  e.planned_min_height = up.stance.height;
+  e.model.floor_rotation = Eigen::AngleAxisd(-th, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "slope %g deg (an incline rising along x, %.3f m climbed on it)", slope_deg, climb);
+  e.terrain = buf;
+  e.reach_x = 0.85 * climb;
+  e.end_x_max = 0.15 * climb;
+  return true;
+}
+
 //! Builds experiment `o.experiment`; false and `error` when unknown or its scenario fails.
 inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& error) {
   if (o.experiment == "stand") return build_stand(o, e, error);
   if (o.experiment == "exp2") return build_exp2(o, e, error);
   if (o.experiment == "exp3") return build_exp3(o, e, error);
   if (o.experiment == "exp6") return build_exp6(o, e, error);
+  if (o.experiment == "exp4") return build_exp4(o, e, error);
   error = "unknown experiment '" + o.experiment + "'";
   return false;
 }

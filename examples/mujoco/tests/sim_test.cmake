@@ -7,7 +7,7 @@
 set(KEYS experiment sim_time_s real_time_factor passed fell planned_distance_m distance_m
     planned_heading_change_deg heading_change_deg max_tilt_deg min_torso_height_m object_carried
     object_min_height_m rms_tracking_error_rad max_tracking_error_rad torque_saturation_fraction
-    reference_limit_violations torque_limit_violations fault_bits controller_ns_median)
+    reference_limit_violations torque_limit_violations fault_bits controller_ns_median terrain progress_m)
 file(REMOVE_RECURSE ${WORK_DIR})
 if(CASE STREQUAL "bad")
   execute_process(COMMAND ${SIM} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -17,7 +17,15 @@
 //!    robot::centre_of_mass() of the joint angles the arms' IK gives for the command (tracked
 //!    from motion::nominal_joints(), as the controller does), plus a carried object.
 //! The margin is the signed distance of the centre of mass from the polygon's boundary
-//! (positive inside). Static only: accelerations (the speed ramps) shift the zero-moment point
+//! (positive inside).
+//!
+//! ## On an incline
+//! The generators' ground is a plane and the torso parallel to it; on an incline of slope theta
+//! the same scenario holds in the incline's frame, and only gravity turns: StabilityOptions::gravity
+//! is its direction in the torso frame, (-sin theta, 0, -cos theta) going up a slope that rises along
+//! the torso's x. The centre of mass is then projected onto the ground plane along gravity (the line
+//! c + s g meets z = -h at s = (-h - c_z) / g_z), not straight down: the point the weight acts through,
+//! so the margin is the static tipping margin on the incline (c_x moves by -(h + c_z) tan theta). Static only: accelerations (the speed ramps) shift the zero-moment point
 //! by h a / g, about 3 mm at the generators' 0.1 m/s^2: inside the stated margin.
 #pragma once
 
@@ -97,6 +105,9 @@ struct StabilityOptions {
   Eigen::Vector3d carried_offset = Eigen::Vector3d(0.0, 0.0, -0.1);  ///< object's centre of mass from the end effector, torso frame, m
   //! When set (finite): the object is held at this torso-frame point instead (e.g. between the feet), m.
   Eigen::Vector3d carried_point = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  //! Gravity's direction in the torso frame (unit, pointing into the ground: z < 0; see "On an incline").
+  //! Default: straight down, level ground.
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -1.0);
 };
 
 //! The stability of one sample.
@@ -139,7 +150,11 @@ class StabilityChecker {
     StabilitySample s;
     s.com = com.position;
     s.supports = static_cast<int>(n);
-    s.margin = support_margin(pts, n, com.position.head<2>());
+    // Along gravity onto the ground plane z = -h (straight down on level ground: the xy of the centre).
+    const Eigen::Vector3d& g = options_.gravity;
+    const double along = g.z() < 0.0 ? (-h - com.position.z()) / g.z() : 0.0;
+    const Eigen::Vector2d foot_of_com = com.position.head<2>() + along * g.head<2>();
+    s.margin = g.z() < 0.0 ? support_margin(pts, n, foot_of_com) : -std::numeric_limits<double>::infinity();
     return s;
   }
 
