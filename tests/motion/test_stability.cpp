@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "arms/motion.hpp"
 #include "support/test_config.hpp"
 
@@ -152,3 +154,54 @@ TEST(Stability, DetectsACentreOfMassBehindTheFeet) {
 }
 
 }  // namespace
+
+// On an incline (stability.hpp's "On an incline"): the weight's line meets the ground plane where a
+// vertical line through the centre of mass does in a world where the incline is turned by its slope.
+// Oracle: the incline rises along x at theta (world from incline: R_y(-theta)); the point found must lie
+// straight below the centre of mass in the world (world x and y of the difference zero) and on the plane.
+TEST(Stability, WeightLineOnAnInclineIsVerticalInTheWorld) {
+  std::mt19937_64 rng(arms::test::kSeed + 1703);
+  std::uniform_real_distribution<double> slope(0.0, 0.35), c(-0.3, 0.3), height(0.1, 0.4);
+  for (long i = 0; i < arms::test::scaled(20000); ++i) {
+    const double th = slope(rng);
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(-th, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d com(c(rng), c(rng), 0.3 * c(rng));
+    const double h = height(rng);
+    const Eigen::Vector3d g = r.transpose() * Eigen::Vector3d(0.0, 0.0, -1.0);
+    const Eigen::Vector2d p = arms::motion::weight_line_on_ground(com, h, g);
+    const Eigen::Vector3d d = r * (Eigen::Vector3d(p.x(), p.y(), -h) - com);
+    ASSERT_NEAR(d.x(), 0.0, 1e-12) << "sample " << i;
+    ASSERT_NEAR(d.y(), 0.0, 1e-12) << "sample " << i;
+    ASSERT_LT(d.z(), 0.0) << "sample " << i;
+  }
+  // Level ground: straight down, exactly the centre's xy.
+  const Eigen::Vector2d level = arms::motion::weight_line_on_ground(Eigen::Vector3d(0.1, -0.2, 0.05), 0.25,
+                                                                    Eigen::Vector3d(0.0, 0.0, -1.0));
+  EXPECT_EQ(level.x(), 0.1);
+  EXPECT_EQ(level.y(), -0.2);
+}
+
+// arms_sim's exp4 (examples/mujoco/experiments.hpp): 5 walking cycles up the incline, back down by driving
+// backwards, gravity turned by the slope: statically stable over its whole slope range 0-15 deg, and
+// the check does see a slope the robot would tip back on.
+TEST(Stability, Exp4IsStaticallyStableOnItsSlopes) {
+  using namespace arms::motion;
+  WalkParameters up;
+  up.cycles = 5;
+  DriveParameters down;
+  down.v = -0.15;
+  down.cruise_time = 0.6 / 0.15 - down.ramp_time;  // about the walked 0.56 m (the margin does not depend on it)
+  const Generated g = sequence({walk(up), drive(down)}, 0.0);
+  for (const double deg : {0.0, 5.0, 10.0, 15.0}) {
+    const double th = deg * 3.14159265358979323846 / 180.0;
+    StabilityOptions o;
+    o.gravity = Eigen::Vector3d(-std::sin(th), 0.0, -std::cos(th));
+    char name[40];
+    std::snprintf(name, sizeof(name), "exp4 at %.0f deg", deg);
+    expect_stable(name, g, o);
+  }
+  StabilityOptions steep;
+  steep.gravity = Eigen::Vector3d(-std::sin(0.9), 0.0, -std::cos(0.9));  // 52 deg
+  const RobotModel model;
+  EXPECT_FALSE(check_stability(g.scenario, model, arms::robot::arms_mass_properties(model.body), steep).ok());
+}

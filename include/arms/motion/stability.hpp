@@ -97,6 +97,15 @@ inline constexpr double kRequiredStabilityMargin = 0.03;
   return inside >= 0.0 ? inside : outside;
 }
 
+//! Where the line of the weight through the centre of mass `com` (torso frame) meets the ground plane
+//! z = -h (the torso `h` above the ground, parallel to it): com + s g with s = (-h - com_z) / g_z for the
+//! gravity direction g (g_z < 0; the file comment's "On an incline"). Straight down (g = -z): com's xy.
+[[nodiscard]] inline Eigen::Vector2d weight_line_on_ground(const Eigen::Vector3d& com, double h,
+                                                           const Eigen::Vector3d& g) noexcept {
+  const double s = (-h - com.z()) / g.z();
+  return com.head<2>() + s * g.head<2>();
+}
+
 //! Which contacts count as support, and what is carried.
 struct StabilityOptions {
   double contact_tolerance = 0.002;  ///< m: a foot or passive wheel this close to the ground supports
@@ -150,11 +159,8 @@ class StabilityChecker {
     StabilitySample s;
     s.com = com.position;
     s.supports = static_cast<int>(n);
-    // Along gravity onto the ground plane z = -h (straight down on level ground: the xy of the centre).
-    const Eigen::Vector3d& g = options_.gravity;
-    const double along = g.z() < 0.0 ? (-h - com.position.z()) / g.z() : 0.0;
-    const Eigen::Vector2d foot_of_com = com.position.head<2>() + along * g.head<2>();
-    s.margin = g.z() < 0.0 ? support_margin(pts, n, foot_of_com) : -std::numeric_limits<double>::infinity();
+    s.margin = options_.gravity.z() < 0.0 ? support_margin(pts, n, weight_line_on_ground(com.position, h, options_.gravity))
+                                          : -std::numeric_limits<double>::infinity();
     return s;
   }
 
