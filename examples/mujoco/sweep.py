@@ -4,7 +4,8 @@
 
 Usage: /usr/bin/python3 sweep.py ARMS_SIM WORK_DIR EXPERIMENT [EXPERIMENT ...]
 Each run varies one option from the defaults (mass scale, friction, payload, seed), plus the corners
-of mass scale x friction. Rendering off.
+of mass scale x friction, plus the terrain experiments' own options (TERRAIN_CASES: their ranges' ends
+and middle, and the steepest terrain at the low friction and the high mass). Rendering off.
 """
 import itertools
 import json
@@ -22,6 +23,12 @@ def run(sim, work, experiment, args):
         return json.load(f), r.stdout.strip().splitlines()[0]
 
 
+TERRAIN_CASES = {
+    "exp4": [["--slope-deg", v] for v in ("0", "5", "15")] +
+            [["--slope-deg", "15", "--friction", "0.5"], ["--slope-deg", "15", "--mass-scale", "1.2", "--friction", "0.5"]],
+}
+
+
 def main():
     if len(sys.argv) < 4:
         print(__doc__, file=sys.stderr)
@@ -35,17 +42,17 @@ def main():
     cases += [["--mass-scale", str(m), "--friction", str(f)] for m, f in itertools.product((0.8, 1.2), (0.5, 1.2))]
     cases += [["--trajectory-mode", "paper"]]
     total = passed = 0
-    print("| experiment | options | passed | distance m (plan) | heading deg (plan) | max tilt deg | rms err rad | sat. fraction |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| experiment | options | passed | distance m (plan) | progress m | heading deg (plan) | max tilt deg | rms err rad | sat. fraction |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for e in experiments:
-        for c in cases:
+        for c in cases + TERRAIN_CASES.get(e, []):
             s, line = run(sim, work, e, c)
             total += 1
             if s is None:
-                print(f"| {e} | {' '.join(c) or 'defaults'} | error: {line} | | | | | |")
+                print(f"| {e} | {' '.join(c) or 'defaults'} | error: {line} | | | | | | |")
                 continue
             passed += bool(s["passed"])
-            print(f"| {e} | {' '.join(c) or 'defaults'} | {s['passed']} | {s['distance_m']:.3f} ({s['planned_distance_m']:.3f}) | "
+            print(f"| {e} | {' '.join(c) or 'defaults'} | {s['passed']} | {s['distance_m']:.3f} ({s['planned_distance_m']:.3f}) | {s['progress_m']:.3f} | "
                   f"{s['heading_change_deg']:.1f} ({s['planned_heading_change_deg']:.1f}) | {s['max_tilt_deg']:.2f} | "
                   f"{s['rms_tracking_error_rad']:.2g} | {s['torque_saturation_fraction']:.2g} |", flush=True)
     print(f"\npassed {passed} of {total}")
