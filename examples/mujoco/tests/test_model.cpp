@@ -2,7 +2,8 @@
 // The generated MuJoCo model against the library: MuJoCo's forward kinematics (its own body-tree
 // composition of the MJCF's positions, quaternions and joint axes) must equal the arms' closed-form
 // fk() for random in-limit joint angles, and MuJoCo's centre of mass the library's centre_of_mass().
-// The oracle is MuJoCo's, written independently of this library.
+// The oracle is MuJoCo's, written independently of this library. Also: an inclined floor is where
+// ModelOptions::floor_rotation puts it, and CourseTracker's progress along out-and-back courses.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "arms/kinematics.hpp"
 #include "arms/robot.hpp"
 #include "mujoco/arms_model.hpp"
+#include "mujoco/experiment.hpp"
 #include "mujoco/world.hpp"
 #include "support/test_config.hpp"
 
@@ -101,6 +103,67 @@ TEST(MujocoModel, TotalMassAndActuatorRanges) {
     ASSERT_GE(a, 0);
     EXPECT_EQ(world.model()->actuator_ctrllimited[a], 1);
     EXPECT_DOUBLE_EQ(world.model()->actuator_ctrlrange[2 * a + 1], arms::robot::kArmsJoints[j].limits.torque_max);
+  }
+}
+
+// The floor turned by floor_rotation (exp4's incline): MuJoCo's floor normal is the rotation's z column.
+TEST(MujocoModel, InclinedFloorNormal) {
+  const auto body = arms::robot::arms_whole_body<double>();
+  const auto masses = arms::robot::arms_mass_properties(body);
+  for (const double deg : {0.0, 5.0, 15.0}) {
+    arms::mujoco::ModelOptions options;
+    options.floor_rotation = Eigen::AngleAxisd(-deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    arms::mujoco::World world;
+    std::string error;
+    ASSERT_TRUE(world.load(arms::mujoco::arms_mjcf(body, masses, options), error)) << error;
+    world.forward();
+    const int floor = mj_name2id(world.model(), mjOBJ_GEOM, "floor");
+    const double* r = world.data()->geom_xmat + 9 * floor;  // row-major: column 2 = (r[2], r[5], r[8])
+    const Eigen::Vector3d normal(r[2], r[5], r[8]);
+    // Oracle: the incline rising along +x at deg has the normal (-sin, 0, cos).
+    const double th = deg * 3.14159265358979323846 / 180.0;
+    EXPECT_NEAR(normal.x(), -std::sin(th), 1e-12) << deg;
+    EXPECT_NEAR(normal.y(), 0.0, 1e-12) << deg;
+    EXPECT_NEAR(normal.z(), std::cos(th), 1e-12) << deg;
+  }
+}
+
+// CourseTracker: random out-and-back courses (out L along a random heading, a stop, back a fraction of it),
+// the torso following the plan with +-2 mm noise or stopping short. Oracle: the course's arc length at the
+// torso's true place, known in closed form. Within 5 mm (the resampling) plus the noise everywhere, plus
+// the 3 cm window near the turn (there the legs out and back pass the same points).
+TEST(CourseTracker, FollowsOutAndBackCourses) {
+  std::mt19937_64 rng(arms::test::kSeed + 1707);
+  std::uniform_real_distribution<double> length(0.2, 1.5), angle(-3.1, 3.1), back(0.0, 1.0), noise(-0.002, 0.002);
+  for (long trial = 0; trial < arms::test::scaled(200); ++trial) {
+    const double l = length(rng), h = angle(rng), f = back(rng);
+    const Eigen::Vector2d dir(std::cos(h), std::sin(h));
+    // Arc length s -> place; the plan every 2 mm of arc, with 100 repeated points at the turn (a stop).
+    const auto place = [&](double s) -> Eigen::Vector2d { return (s <= l ? s : 2.0 * l - s) * dir; };
+    const double total = l * (1.0 + f);
+    std::vector<arms::mujoco::PlannedPose> plan;
+    bool tipped = false;
+    for (double s = 0.0;; s = std::min(s + 0.002, total)) {
+      if (s > l && !tipped) {  // the turn point itself, then a stop there
+        tipped = true;
+        const Eigen::Vector2d tip = place(l);
+        for (int k = 0; k < 100; ++k) plan.push_back(arms::mujoco::PlannedPose{0.0, tip.x(), tip.y(), 0.0});
+      }
+      const Eigen::Vector2d p = place(s);
+      plan.push_back(arms::mujoco::PlannedPose{0.0, p.x(), p.y(), 0.0});
+      if (s >= total) break;
+    }
+    arms::mujoco::CourseTracker tracker(plan);
+    const bool stop_short = trial % 4 == 3;
+    const double end = stop_short ? total * back(rng) : total;
+    for (double s = 0.0; s <= end; s += 0.001) {
+      const Eigen::Vector2d p = place(s) + Eigen::Vector2d(noise(rng), noise(rng));
+      tracker.update(p.x(), p.y());
+      // The documented bound: the 5 mm spacing plus the noise, plus the 3 cm window near the turn.
+      const double tolerance = std::fabs(s - l) < 0.03 ? 0.0405 : 0.0085;
+      ASSERT_NEAR(tracker.progress(), s, tolerance) << "trial " << trial << " at s = " << s << " of " << total;
+    }
+    EXPECT_NEAR(tracker.length(), total, 1e-9);
   }
 }
 
