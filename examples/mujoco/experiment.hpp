@@ -51,11 +51,8 @@ struct RunOptions {
   bool paper_mode = false;  ///< --trajectory-mode paper (default no-overshoot)
   std::uint64_t seed = 1;
   bool render = true;
-  //! The terrain experiments' options (NaN / 0: the experiment's default; arms_sim refuses them elsewhere).
-  double slope_deg = std::numeric_limits<double>::quiet_NaN();       ///< exp4 (default 10), exp7's lawn (8)
-  double step_mm = std::numeric_limits<double>::quiet_NaN();         ///< exp7 (default 80)
-  double block_height_mm = std::numeric_limits<double>::quiet_NaN();  ///< exp5 (default 50)
-  std::uint64_t block_seed = 1;                                       ///< exp5's layout
+  //! exp4's incline, deg (NaN: its default, 10; arms_sim refuses it for the other experiments).
+  double slope_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! A planned torso pose in the ground plane at time t.
@@ -93,8 +90,8 @@ struct Experiment {
   //! The terrain (summary.json's `terrain`): "flat", or what the terrain experiments build, with their options.
   std::string terrain = "flat";
   //! Terrain criteria in the course frame (x along the course from the torso's start, m; NaN: none):
-  //! the torso must get to x >= reach_x at some time (the top of a slope, past the blocks) and end at
-  //! x <= end_x_max (back at the bottom, back on the starting side of a step).
+  //! the torso must get to x >= reach_x at some time (the top of a slope) and end at x <= end_x_max
+  //! (back at the bottom).
   double reach_x = std::numeric_limits<double>::quiet_NaN();
   double end_x_max = std::numeric_limits<double>::quiet_NaN();
 };
@@ -114,7 +111,7 @@ struct Summary {
   double controller_ns_median = 0.0;
   std::string terrain = "flat";  ///< Experiment::terrain
   //! How far along the planned course the torso got, m: the arc length of the planned torso path up to
-  //! the planned point the torso was last matched to (course_progress()).
+  //! the planned point the torso was last matched to (CourseTracker).
   double progress_m = 0.0;
   // Not in summary.json (the log and the docs use them).
   double max_torque_fraction[robot::kJointCount] = {};

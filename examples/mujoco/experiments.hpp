@@ -200,7 +200,7 @@ inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vec
 //! one (feet and wheel on the plane, the torso's attitude the slope's): only gravity turns, by the slope,
 //! towards the foot of the slope. Static stability is checked with gravity so turned (the weight's line
 //! through the support polygon on the incline). Not modelled: the transitions from level ground onto the
-//! slope and off it at the top (exp7's step is such an edge). Passing adds: the torso reaches 85 % of the
+//! slope and off it at the top (edges the planar model does not have). Passing adds: the torso reaches 85 % of the
 //! climb (the top) and ends within 15 % of it from the start (the bottom).
 inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp4";
