@@ -433,8 +433,12 @@ class Runner {
     s.heading_change_deg = yaw_unwrapped * 180.0 / kPi;
     // The plan at the same time (the run may be cut short).
     const PlannedPose* end = &e_.planned.front();
+    double planned_max_x = -1e9;  // course criteria only for what the plan does within the simulated time
     for (const PlannedPose& pp : e_.planned) {
-      if (pp.t <= s.sim_time_s + 1e-9) end = &pp;
+      if (pp.t <= s.sim_time_s + 1e-9) {
+        end = &pp;
+        planned_max_x = std::max(planned_max_x, pp.x - e_.planned.front().x);
+      }
     }
     s.planned_distance_m = std::hypot(end->x - e_.planned.front().x, end->y - e_.planned.front().y);
     s.planned_heading_change_deg = (end->yaw - e_.planned.front().yaw) * 180.0 / kPi;
@@ -452,8 +456,10 @@ class Runner {
     if (e_.has_object && !s.object_carried.value_or(false)) why += "object not carried; ";
     if (s.reference_limit_violations != 0) why += "reference limit violations; ";
     if (s.torque_limit_violations != 0) why += "torque limit violations; ";
-    if (std::isfinite(e_.reach_x) && !(max_x >= e_.reach_x)) why += "did not reach the far point of the course; ";
-    if (std::isfinite(e_.end_x_max) && !(p1.x() - p0.x() <= e_.end_x_max)) why += "did not come back; ";
+    const bool reach_planned = std::isfinite(e_.reach_x) && planned_max_x >= e_.reach_x;
+    const bool end_planned = std::isfinite(e_.end_x_max) && end->x - e_.planned.front().x <= e_.end_x_max;
+    if (reach_planned && !(max_x >= e_.reach_x)) why += "did not reach the far point of the course; ";
+    if (reach_planned && end_planned && !(p1.x() - p0.x() <= e_.end_x_max)) why += "did not come back; ";
     s.passed = why.empty();
     if (s.why_failed.empty()) s.why_failed = why;
     return s;
