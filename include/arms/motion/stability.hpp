@@ -17,7 +17,15 @@
 //!    robot::centre_of_mass() of the joint angles the arms' IK gives for the command (tracked
 //!    from motion::nominal_joints(), as the controller does), plus a carried object.
 //! The margin is the signed distance of the centre of mass from the polygon's boundary
-//! (positive inside). Static only: accelerations (the speed ramps) shift the zero-moment point
+//! (positive inside).
+//!
+//! ## On an incline
+//! The generators' ground is a plane and the torso parallel to it; on an incline of slope theta
+//! the same scenario holds in the incline's frame, and only gravity turns: StabilityOptions::gravity
+//! is its direction in the torso frame, (-sin theta, 0, -cos theta) going up a slope that rises along
+//! the torso's x. The centre of mass is then projected onto the ground plane along gravity (the line
+//! c + s g meets z = -h at s = (-h - c_z) / g_z), not straight down: the point the weight acts through,
+//! so the margin is the static tipping margin on the incline (c_x moves by -(h + c_z) tan theta). Static only: accelerations (the speed ramps) shift the zero-moment point
 //! by h a / g, about 3 mm at the generators' 0.1 m/s^2: inside the stated margin.
 #pragma once
 
@@ -89,6 +97,15 @@ inline constexpr double kRequiredStabilityMargin = 0.03;
   return inside >= 0.0 ? inside : outside;
 }
 
+//! Where the line of the weight through the centre of mass `com` (torso frame) meets the ground plane
+//! z = -h (the torso `h` above the ground, parallel to it): com + s g with s = (-h - com_z) / g_z for the
+//! gravity direction g (g_z < 0; the file comment's "On an incline"). Straight down (g = -z): com's xy.
+[[nodiscard]] inline Eigen::Vector2d weight_line_on_ground(const Eigen::Vector3d& com, double h,
+                                                           const Eigen::Vector3d& g) noexcept {
+  const double s = (-h - com.z()) / g.z();
+  return com.head<2>() + s * g.head<2>();
+}
+
 //! Which contacts count as support, and what is carried.
 struct StabilityOptions {
   double contact_tolerance = 0.002;  ///< m: a foot or passive wheel this close to the ground supports
@@ -97,6 +114,9 @@ struct StabilityOptions {
   Eigen::Vector3d carried_offset = Eigen::Vector3d(0.0, 0.0, -0.1);  ///< object's centre of mass from the end effector, torso frame, m
   //! When set (finite): the object is held at this torso-frame point instead (e.g. between the feet), m.
   Eigen::Vector3d carried_point = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  //! Gravity's direction in the torso frame (unit, pointing into the ground: z < 0; see "On an incline").
+  //! Default: straight down, level ground.
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -1.0);
 };
 
 //! The stability of one sample.
@@ -139,7 +159,8 @@ class StabilityChecker {
     StabilitySample s;
     s.com = com.position;
     s.supports = static_cast<int>(n);
-    s.margin = support_margin(pts, n, com.position.head<2>());
+    s.margin = options_.gravity.z() < 0.0 ? support_margin(pts, n, weight_line_on_ground(com.position, h, options_.gravity))
+                                          : -std::numeric_limits<double>::infinity();
     return s;
   }
 
