@@ -21,5 +21,5 @@ add_subdirectory(modes)
 add_subdirectory(kinematics)
 add_subdirectory(scenario)
 add_subdirectory(drivers)
+add_subdirectory(mujoco)     # before rt_runner: its --backend mujoco is built when arms_mujoco exists
 add_subdirectory(rt_runner)
-add_subdirectory(mujoco)

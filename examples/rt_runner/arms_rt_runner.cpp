@@ -17,6 +17,12 @@
 //! with a warning otherwise; the CSV log is streamed through a wait-free ring by
 //! the main thread at normal priority; deadlines are absolute
 //! (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME). Run --help for the usage.
+//!
+//! The backends: `mock` (12 independent joint plants, drivers/mock_board.hpp) and, in builds with
+//! MuJoCo, `mujoco` (the whole robot of arms_sim, mujoco/mujoco_backend.hpp: the physics advances Tc
+//! per torque write, inside the servo thread's board I/O, paced by the wall clock). Both are a
+//! Board<Backend>; the loops are one template instantiated per backend (run<Plant>), so the servo
+//! thread's calls are direct, no virtual call.
 #include <array>
 #include <atomic>
 #include <csignal>
@@ -44,13 +50,24 @@
 #include "drivers/watchdog.hpp"
 #include "periodic.hpp"
 #include "../replay/csv.hpp"
+#if ARMS_RT_RUNNER_WITH_MUJOCO
+#include "mujoco_plant.hpp"
+#endif
 
 namespace {
 
 using arms::robot::kJointCount;
 using Angles = std::array<double, kJointCount>;
 
-constexpr const char* kUsage = R"(usage: arms_rt_runner [--duration SECONDS] [--scenario FILE] [--backend mock]
+#if ARMS_RT_RUNNER_WITH_MUJOCO
+constexpr bool kHaveMujoco = true;
+#define ARMS_RT_RUNNER_MUJOCO_BUILT "this one is"
+#else
+constexpr bool kHaveMujoco = false;
+#define ARMS_RT_RUNNER_MUJOCO_BUILT "this one is not"
+#endif
+
+constexpr const char* kUsage = R"(usage: arms_rt_runner [--duration SECONDS] [--scenario FILE] [--backend mock|mujoco]
                       [--log FILE] [--log-every N] [--watchdog-ms MS] [--help]
 
 Runs the ARMS controller on two periodic threads against a board backend:
@@ -64,8 +81,10 @@ options:
   --scenario FILE     keyframe scenario CSV (format: docs/motion.md; columns
                       t,a1x,a1y,a1z,a1h,a2x,a2y,a2z,a3x,a3y,a3z,a4x,a4y,a4z,wheel_rate;
                       default: the built-in demo generator, arms_scenario demo)
-  --backend mock      the board: mock (12 simulated joints; the only backend of
-                      this build unless it was configured with the vendor's boards)
+  --backend mock      the board: mock (12 simulated joints, the default)
+  --backend mujoco    the whole robot in MuJoCo (the arms_sim model; the physics
+                      advances Tc = 0.25 ms per servo period, paced by the clock;
+                      only in builds with MuJoCo, )" ARMS_RT_RUNNER_MUJOCO_BUILT R"()
   --log FILE          CSV log, written while running (default arms_rt_log.csv)
   --log-every N       log every N-th servo sample (default 4: 1 kHz; 1..1000000)
   --watchdog-ms MS    servo-thread watchdog timeout, ms (default 2 = 8 servo
@@ -76,18 +95,21 @@ options:
 At exit it prints, per thread, the wake-up latency (min, median, p99, max, us)
 and the overruns; then per motor and fault bit that was ever set (robot::fault
 names, e.g. torque_saturated) the number of servo samples it was set in and
-the first time (or "faults: none"); then the log's path. Fault bits do not
-change the exit status. The log has one row per logged servo
-sample: t (s since start), seq (the reference frame used), board (board
-status), then per motor M in theta11 theta12 theta13 theta21 theta22 theta23
-theta31 theta32 theta33 theta41 theta42 theta_w: M_ref (held reference, rad),
-M (measured angle, rad), M_tau (torque command, Nm), M_fault (robot::fault
-bits, decimal).
+the first time (or "faults: none"); then the log's path; with --backend
+mujoco then a line "robot: standing" or "robot: fell" (tilt over 20 deg, the
+torso below half its start height or on the ground), its largest tilt, lowest
+torso height and the simulated time. Fault bits and falls do not change
+the exit status. The log has one row per logged servo sample: t (s since
+start), seq (the reference frame used), board (board status), then per motor
+M in theta11 theta12 theta13 theta21 theta22 theta23 theta31 theta32 theta33
+theta41 theta42 theta_w: M_ref (held reference, rad), M (measured angle, rad),
+M_tau (torque command, Nm), M_fault (robot::fault bits, decimal).
 
 exit status: 0 the run completed; 1 the board tripped (watchdog, emergency
 stop, I/O failure: the reason is printed), could not be opened, or the log
 could not be written; 2 bad usage or bad input (the scenario's line and field
-are printed; a --log file that cannot be created).
+are printed; a --log file that cannot be created; --backend mujoco in a
+build without MuJoCo).
 )";
 
 struct Options {
@@ -133,7 +155,14 @@ Options parse_options(int argc, char** argv) {
       o.scenario = value();
     } else if (a == "--backend") {
       o.backend = value();
-      if (o.backend != "mock") usage_error("--backend: '" + o.backend + "' is not available in this build (mock)");
+      if (o.backend == "mujoco" && !kHaveMujoco) {
+        usage_error("--backend: 'mujoco' is not available in this build: it was configured without MuJoCo "
+                    "(Debian libmujoco-dev; CMake option ARMS_WITH_MUJOCO)");
+      }
+      if (o.backend != "mock" && o.backend != "mujoco") {
+        usage_error("--backend: '" + o.backend + "' is not available in this build (" +
+                    (kHaveMujoco ? "mock, mujoco" : "mock") + ")");
+      }
     } else if (a == "--log") {
       o.log = value();
     } else if (a == "--log-every") {
@@ -298,45 +327,65 @@ struct FaultSummary {
 
 std::atomic<bool> g_stop{false};
 
-}  // namespace
+//! The mock backend: 12 independent joint plants starting in `start` at rest. What run() needs of
+//! a plant: its Board, the posture the counters are homed to, the scenario command as the
+//! controller gets it, the robot's parameters, a per-servo-sample observation (after the torque
+//! write, servo thread) and its summary line; all of them no-ops here.
+class MockPlant {
+ public:
+  using Board = arms::drivers::MockBoard<double>;
 
-int main(int argc, char** argv) {
-  const Options options = parse_options(argc, argv);
-  const arms::motion::Scenario scenario = load_scenario(options);
-  arms::motion::Sampler<double> sampler(scenario);
+  MockPlant(double tc, const Angles& start)
+      : board_(arms::drivers::arms_default_channels<double>(), config(tc, start)), start_(start) {}
 
-  const arms::robot::RobotParameters<double> params = arms::robot::arms_robot<double>();
+  [[nodiscard]] const char* setup_error() const noexcept { return nullptr; }
+  [[nodiscard]] Board& board() noexcept { return board_; }
+  [[nodiscard]] const Angles& home() const noexcept { return start_; }
+  [[nodiscard]] static arms::robot::RobotParameters<double> parameters() { return arms::robot::arms_robot<double>(); }
+  [[nodiscard]] static const arms::robot::RobotCommand<double>& command(const arms::robot::RobotCommand<double>& c) noexcept {
+    return c;
+  }
+  void observe() noexcept {}
+  void print() const {}
+
+ private:
+  static arms::drivers::MockConfig config(double tc, const Angles& start) {
+    arms::drivers::MockConfig mock;
+    mock.period_s = tc;
+    mock.start_angle = start;
+    return mock;
+  }
+  Board board_;
+  Angles start_;
+};
+
+//! The run on one backend: the board set up, the three threads, the statistics. Returns the exit
+//! status. Instantiated per plant: the servo loop calls the board and the plant directly.
+template <typename Plant>
+int run(const Options& options, arms::motion::Sampler<double>& sampler, Plant& plant) {
+  const arms::robot::RobotParameters<double> params = plant.parameters();
   const double T = params.trajectory_period();
   const double Tc = params.controller_period();
   const auto period_ns = static_cast<std::int64_t>(std::llround(T * 1e9));
   const auto servo_ns = static_cast<std::int64_t>(std::llround(Tc * 1e9));
 
-  // The mock robot starts in the scenario's first posture (the IK of its first sample), at rest.
-  Angles start{};
-  {
-    // The IK starts from the motion generator's nominal joints (its branch choice).
-    const auto nominal = arms::motion::nominal_joints();
-    for (std::size_t j = 0; j < arms::kinematics::kArmJointCount; ++j) start[j] = nominal[static_cast<Eigen::Index>(j)];
-    arms::robot::RobotTrajectory<double> probe(params, start);
-    (void)probe.step(sampler.sample_const(sampler.start_time()).command);
-    start = probe.joint_command();
+  if (const char* e = plant.setup_error(); e != nullptr) {
+    std::cerr << "arms_rt_runner: opening the " << options.backend << " board failed: " << e << '\n';
+    return 1;
   }
-  arms::drivers::MockConfig mock;
-  mock.period_s = Tc;
-  mock.start_angle = start;
-  arms::drivers::MockBoard<double> board(arms::drivers::arms_default_channels<double>(), mock);
+  typename Plant::Board& board = plant.board();
   if (const auto s = board.open(); s != arms::drivers::BoardStatus::kOk) {
     std::cerr << "arms_rt_runner: opening the " << options.backend << " board failed: " << to_string(s) << '\n';
     return 1;
   }
-  // Home the counters: this posture is `start`. (The mock's counters already encode its
-  // angles; on the robot, this is where the homing procedure's known posture goes.)
+  // Home the counters: this posture is `plant.home()`. (The simulated counters already encode
+  // its angles; on the robot, this is where the homing procedure's known posture goes.)
   arms::drivers::JointReading<double> reading;
   if (const auto s = board.read(reading); s != arms::drivers::BoardStatus::kOk) {
     std::cerr << "arms_rt_runner: first encoder read failed: " << to_string(s) << '\n';
     return 1;
   }
-  for (std::size_t j = 0; j < kJointCount; ++j) board.motor_io().home(j, reading.raw[j], start[j]);
+  for (std::size_t j = 0; j < kJointCount; ++j) board.motor_io().home(j, reading.raw[j], plant.home()[j]);
   if (board.read(reading) != arms::drivers::BoardStatus::kOk) return 1;
 
   arms::robot::RobotTrajectory<double> trajectory(params, reading.angle);
@@ -368,7 +417,7 @@ int main(int argc, char** argv) {
   const int servo_cpu = cpus > 1 ? cpus - 1 : -1;
   const int other_cpu = cpus > 1 ? 0 : -1;
 
-  arms::drivers::Watchdog<arms::drivers::MockBoard<double>> watchdog(
+  arms::drivers::Watchdog<typename Plant::Board> watchdog(
       board, static_cast<std::int64_t>(std::llround(options.watchdog_ms * 1e6)));
   arms::drivers::EmergencyStop::arm(board.latch());
   struct Disarm {
@@ -420,7 +469,7 @@ int main(int argc, char** argv) {
     const std::int64_t t0 = wait_for_start() - servo_ns / 2;
     arms_rt::run_periodic(t0, period_ns, trajectory_periods, g_stop, trajectory_stats, [&](std::uint64_t k) {
       const double t = sampler.start_time() + static_cast<double>(k + 1) * T;
-      channel.publish(trajectory.step(sampler.sample(t).command));
+      channel.publish(trajectory.step(plant.command(sampler.sample(t).command)));
       return true;
     });
   });
@@ -443,6 +492,7 @@ int main(int argc, char** argv) {
       servo.control(angle, out);
       const arms::drivers::BoardStatus written = board.write(out.tau);
       watchdog.kick();
+      plant.observe();
       fault_summary.add(k, out.faults);
       servo_samples = k + 1;
       if (k % static_cast<std::uint64_t>(options.log_every) == 0) {
@@ -498,9 +548,38 @@ int main(int argc, char** argv) {
   std::printf("log: %s (%zu rows", options.log.c_str(), rows);
   if (ring.dropped() != 0) std::printf(", %llu dropped: the writer fell behind", static_cast<unsigned long long>(ring.dropped()));
   std::printf(")\n");
+  plant.print();
   if (tripped) {
     std::printf("stopped: %s\n", to_string(reason));
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parse_options(argc, argv);
+  const arms::motion::Scenario scenario = load_scenario(options);
+  arms::motion::Sampler<double> sampler(scenario);
+#if ARMS_RT_RUNNER_WITH_MUJOCO
+  if (options.backend == "mujoco") {
+    arms_rt::MujocoPlant plant(scenario);
+    return run(options, sampler, plant);
+  }
+#endif
+
+  // The mock robot starts in the scenario's first posture (the IK of its first sample), at rest.
+  const arms::robot::RobotParameters<double> params = MockPlant::parameters();
+  Angles start{};
+  {
+    // The IK starts from the motion generator's nominal joints (its branch choice).
+    const auto nominal = arms::motion::nominal_joints();
+    for (std::size_t j = 0; j < arms::kinematics::kArmJointCount; ++j) start[j] = nominal[static_cast<Eigen::Index>(j)];
+    arms::robot::RobotTrajectory<double> probe(params, start);
+    (void)probe.step(sampler.sample_const(sampler.start_time()).command);
+    start = probe.joint_command();
+  }
+  MockPlant plant(params.controller_period(), start);
+  return run(options, sampler, plant);
 }

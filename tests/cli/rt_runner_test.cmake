@@ -115,6 +115,23 @@ elseif(CASE STREQUAL "fault_summary")
   if(NOT out MATCHES "\n  theta21 +target_unreachable +[0-9]+ [(] *[0-9.]+ %[)], first at 0[.]0[0-9]+ s\n")
     fail("the summary does not show theta21's target_unreachable from the first frames")
   endif()
+elseif(CASE STREQUAL "run_mujoco")
+  # --backend mujoco (builds with MuJoCo): 2 s of the bundled stand scenario on the whole robot.
+  # The contract of a run (the statistics, the log, no fault but the allowed ones), no trip, and
+  # the robot did not fall: its summary line says "standing".
+  replay(ARGS --backend mujoco --duration 2 --scenario ${SCENARIO} --log ${WORK_DIR}/log.csv --watchdog-ms 20)
+  expect_run(${WORK_DIR}/log.csv 1000)
+  if(out MATCHES "stopped: ")
+    fail("the run tripped")
+  endif()
+  if(NOT out MATCHES "arms_rt_runner: backend mujoco, " OR NOT out MATCHES
+     "[)]\nrobot: standing [(]largest tilt [0-9.]+ deg, torso height [0-9.]+ to [0-9.]+ m, [0-9.]+ m at the start, the torso never touched the ground; [0-9.]+ s simulated[)]\n")
+    fail("the robot did not stand, or no robot line")
+  endif()
+elseif(CASE STREQUAL "error_backend_mujoco")
+  # Builds without MuJoCo: --backend mujoco is a clear usage error.
+  replay(ARGS --backend mujoco)
+  expect_error("--backend: 'mujoco' is not available in this build: it was configured without MuJoCo")
 elseif(CASE STREQUAL "error_watchdog")
   replay(ARGS --watchdog-ms 0)
   expect_error("--watchdog-ms: '0'")

@@ -5,7 +5,8 @@
 # build tree: `build/examples/...` in the README is what this build made, whatever its
 # directory is called. A block right after a line
 #   <!-- readme-test: skip REASON -->
-# is not run (the quick start itself, long runs, hardware); the README says so beside it. A block
+# is not run (the quick start itself, long runs, hardware); the README says so beside it (the
+# markers may be indented, like a block inside a list item). A block
 # right after
 #   <!-- readme-test: needs COMMAND -->
 # runs only where COMMAND succeeds (e.g. matplotlib, which scripts/demo.sh installs and
@@ -25,8 +26,8 @@ ln -s "$binary_dir" "$work_dir/tree/build"
 # Split the README into blocks: block_N.sh, and skipped.txt for those not run.
 awk -v dir="$work_dir" '
   function flush_marker() { skip = 0 }
-  !in_block && /^<!-- readme-test: skip .* -->/ { skip = 1; reason = $0; sub(/^<!-- readme-test: skip /, "", reason); sub(/ -->.*/, "", reason); next }
-  !in_block && /^<!-- readme-test: needs .* -->/ { need = $0; sub(/^<!-- readme-test: needs /, "", need); sub(/ -->.*/, "", need); next }
+  !in_block && /^ *<!-- readme-test: skip .* -->/ { skip = 1; reason = $0; sub(/^ *<!-- readme-test: skip /, "", reason); sub(/ -->.*/, "", reason); next }
+  !in_block && /^ *<!-- readme-test: needs .* -->/ { need = $0; sub(/^ *<!-- readme-test: needs /, "", need); sub(/ -->.*/, "", need); next }
   !in_block && /^ *```sh *$/ { in_block = 1; n++; start = NR; skipped = skip; skip = 0; needs = need; need = ""; text = ""; next }
   !in_block && NF > 0 { skip = 0; need = ""; next }
   in_block && /^ *``` *$/ {
