@@ -21,3 +21,12 @@ if(orocos_kdl_FOUND)
   target_include_directories(bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(bench_kinematics PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
+
+# Instructions per call under valgrind's callgrind (scripts/count_instructions.sh), when valgrind's headers are
+# installed (Debian: valgrind).
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h ARMS_HAVE_CALLGRIND_H)
+if(ARMS_HAVE_CALLGRIND_H)
+  add_executable(bench_instructions bench_instructions.cpp)
+  target_link_libraries(bench_instructions PRIVATE arms::control arms_project_options benchmark::benchmark)
+endif()

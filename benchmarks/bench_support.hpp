@@ -2,8 +2,8 @@
 //! @file
 //! What the benchmarks share (header-only, included once by each
 //! benchmarks/bench_<area>.cpp): the joint theta32 and its trajectory
-//! settings, the realistic command stream, the per-call latency recorder and
-//! the benchmark bodies (throughput and per-call latency, with the check that
+//! settings, the command streams (realistic, busy, worst), the per-call
+//! latency recorder and the benchmark bodies (throughput and per-call latency, with the check that
 //! recorded inputs are consistent).
 #pragma once
 
@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "arms/robot.hpp"
@@ -87,6 +88,98 @@ std::vector<Scalar> realistic_stream() {
   std::vector<Scalar> stream(kStreamLength);
   for (std::size_t k = 0; k < kStreamLength; ++k) stream[k] = static_cast<Scalar>(realistic_command(k));
   return stream;
+}
+
+// ---------------------------------------------------------------------------
+// The busy stream: the QP and the braking busy on most samples
+// ---------------------------------------------------------------------------
+
+//! A uniform number in [0, 1) that depends on `k` and `salt` only (splitmix64
+//! of both, top 53 bits): the busy stream is a pure function of the sample.
+inline double hash_unit(std::uint64_t k, std::uint64_t salt) noexcept {
+  std::uint64_t z = k * 0x9e3779b97f4a7c15ULL + salt;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+//! theta_cmd[k] of the busy stream, rad: what a faulty command stream does to
+//! theta32 (+-1.92 rad, 14.97 rad/s, 200 rad/s^2), in blocks of 2048 samples
+//! (1.02 s) that cycle through three kinds:
+//!  * steps: a new random level in [-2.3, 2.3] rad every 64-320 samples
+//!    (random), so the reference is mid-step or settling, or braking at a
+//!    limit, nearly all the time;
+//!  * a noisy sine beyond the limits: 2.4 rad at 1.5 Hz plus uniform noise of
+//!    +-0.01 rad per sample (40000 rad/s^2: every sample is over the
+//!    acceleration limit);
+//!  * ramps that wrap around: a sawtooth from -2.4 to 2.4 rad at 1.4 vmax that
+//!    jumps back by 4.8 rad at the end of each tooth.
+//! Periodic over kStreamLength samples, like the realistic stream.
+inline double busy_command(std::size_t k) noexcept {
+  constexpr std::size_t kBlock = 2048;
+  const std::size_t block = k / kBlock;
+  const std::size_t in_block = k % kBlock;
+  const double t = static_cast<double>(in_block) * kPeriod;
+  switch (block % 3) {
+    case 0: {  // steps: the level of the step that sample k belongs to
+      std::size_t start = block * kBlock;
+      for (;;) {  // at most kBlock / 64 + 1 steps per block
+        const auto length = static_cast<std::size_t>(64 + 256 * hash_unit(start, 0x57e9));
+        if (k < start + length) break;
+        start += length;
+      }
+      return -2.3 + 4.6 * hash_unit(start, 0x1e7e1);
+    }
+    case 1:  // noisy sine beyond the limits
+      return 2.4 * std::sin(2.0 * kPi * 1.5 * t) + 0.02 * (hash_unit(k, 0x9015e) - 0.5);
+    default: {  // sawtooth at 1.4 vmax (21 rad/s): a tooth of 4.8 rad lasts about 457 samples
+      constexpr double kRate = 1.4 * 14.97 * kPeriod;  // rad per sample
+      const double x = std::fmod(static_cast<double>(in_block) * kRate, 4.8);
+      return -2.4 + x;
+    }
+  }
+}
+
+//! The busy stream in Scalar.
+template <typename Scalar>
+std::vector<Scalar> busy_stream() {
+  std::vector<Scalar> stream(kStreamLength);
+  for (std::size_t k = 0; k < kStreamLength; ++k) stream[k] = static_cast<Scalar>(busy_command(k));
+  return stream;
+}
+
+// ---------------------------------------------------------------------------
+// The worst stream of the composed step
+// ---------------------------------------------------------------------------
+
+//! The worst branch mix for the composed step: QP active and braking at every
+//! sample. The reference rests at the upper angle limit (worst_initial()); the
+//! command lies 0.2 rad beyond it and alternates around that at the sample
+//! rate, c_k = angle_max + 0.2 rad -+ (0.2..0.45) T vmax (seeded random), so
+//! |c_k - c_{k-1}| is 0.4..0.9 T vmax. Each sample the QP is modified with its
+//! full backward pass (no m_h clamped, see bench_qp.cpp; checked with an
+//! instrumented solver), its candidate accelerates towards the command, the
+//! lookahead rejects it and the filter brakes (at rest: the reference stays
+//! at the limit).
+template <typename Scalar>
+std::vector<Scalar> worst_stream() {
+  const arms::JointLimits<double> limits = theta32_limits<double>();
+  const double vh = kPeriod * limits.velocity_max;
+  std::mt19937_64 rng(0x5eed0002);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Scalar> stream(kStreamLength);
+  for (std::size_t k = 0; k < kStreamLength; ++k) {
+    const double sign = (k & 1U) != 0 ? 1.0 : -1.0;
+    stream[k] = static_cast<Scalar>(limits.angle_max + 0.2 + sign * (0.2 + 0.25 * unit(rng)) * vh);
+  }
+  return stream;
+}
+
+//! Where the worst stream starts, at rest: the upper angle limit.
+template <typename Scalar>
+Scalar worst_initial() noexcept {
+  return theta32_limits<Scalar>().angle_max;
 }
 
 // ---------------------------------------------------------------------------

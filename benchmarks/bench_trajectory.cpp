@@ -13,7 +13,9 @@
 //! precomputed and cycled (the filter gets the inputs the closed loop
 //! produced on it). `_worst`: the worst branch mix (filter: braking with the
 //! acceleration saturated; step: QP active with its full backward pass and
-//! braking at every sample). `_latency`: the same inputs, each call timed on
+//! braking at every sample). `_busy`: the busy stream of bench_support.hpp
+//! (steps, a noisy sine beyond the limits, ramps that wrap around: the QP and
+//! the braking busy on most samples). `_latency`: the same inputs, each call timed on
 //! its own with steady_clock ("worst sample seen", after ruckig's worst-case
 //! statistics): p50/p99/p99.9/max counters in ns, clock overhead subtracted.
 //!
@@ -125,29 +127,28 @@ const Realistic<Scalar>& realistic() {
   return data;
 }
 
-//! The worst branch mix for the composed step: QP active and braking at every
-//! sample. The reference rests at the upper angle limit; the command lies
-//! 0.2 rad beyond it and alternates around that at the sample rate,
-//! c_k = angle_max + 0.2 rad -+ (0.2..0.45) T vmax (seeded random), so
-//! |c_k - c_{k-1}| is 0.4..0.9 T vmax. Each sample the QP is modified with its
-//! full backward pass (no m_h clamped, see bench_qp.cpp; checked with an
-//! instrumented solver), its candidate accelerates towards the command, the
-//! lookahead rejects it and the filter brakes (at rest: the reference stays
-//! at the limit). The counters report qp_active = braking = both = 1.
+//! The worst stream (bench_support.hpp): QP active with its full backward
+//! pass and braking at every sample. The counters report qp_active = braking =
+//! both = 1.
 template <typename Scalar>
 const StepStream<Scalar>& worst_step() {
   static const StepStream<Scalar> stream = [] {
     StepStream<Scalar> out;
-    const arms::JointLimits<double> limits = theta32_limits<double>();
-    const double vh = kPeriod * limits.velocity_max;
-    std::mt19937_64 rng(0x5eed0002);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    out.command.resize(kStreamLength);
-    for (std::size_t k = 0; k < kStreamLength; ++k) {
-      const double sign = (k & 1U) != 0 ? 1.0 : -1.0;
-      out.command[k] = static_cast<Scalar>(limits.angle_max + 0.2 + sign * (0.2 + 0.25 * unit(rng)) * vh);
-    }
-    out.initial = theta32_limits<Scalar>().angle_max;
+    out.command = worst_stream<Scalar>();
+    out.initial = worst_initial<Scalar>();
+    analyse(out);
+    return out;
+  }();
+  return stream;
+}
+
+//! The busy stream (bench_support.hpp), starting at rest at its first sample.
+template <typename Scalar>
+const StepStream<Scalar>& busy_step() {
+  static const StepStream<Scalar> stream = [] {
+    StepStream<Scalar> out;
+    out.command = busy_stream<Scalar>();
+    out.initial = out.command[0];
     analyse(out);
     return out;
   }();
@@ -260,6 +261,11 @@ void bm_step_worst(benchmark::State& state) {
 }
 
 template <typename Scalar>
+void bm_step_busy(benchmark::State& state) {
+  run_step(state, busy_step<Scalar>());
+}
+
+template <typename Scalar>
 void bm_filter_realistic_latency(benchmark::State& state) {
   run_filter_latency(state, realistic<Scalar>().filter);
 }
@@ -279,6 +285,11 @@ void bm_step_worst_latency(benchmark::State& state) {
   run_step_latency(state, worst_step<Scalar>());
 }
 
+template <typename Scalar>
+void bm_step_busy_latency(benchmark::State& state) {
+  run_step_latency(state, busy_step<Scalar>());
+}
+
 BENCHMARK_TEMPLATE(bm_filter_realistic, float);
 BENCHMARK_TEMPLATE(bm_filter_realistic, double);
 BENCHMARK_TEMPLATE(bm_filter_worst, float);
@@ -287,6 +298,8 @@ BENCHMARK_TEMPLATE(bm_step_realistic, float);
 BENCHMARK_TEMPLATE(bm_step_realistic, double);
 BENCHMARK_TEMPLATE(bm_step_worst, float);
 BENCHMARK_TEMPLATE(bm_step_worst, double);
+BENCHMARK_TEMPLATE(bm_step_busy, float);
+BENCHMARK_TEMPLATE(bm_step_busy, double);
 BENCHMARK_TEMPLATE(bm_filter_realistic_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_filter_realistic_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_filter_worst_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
@@ -295,3 +308,5 @@ BENCHMARK_TEMPLATE(bm_step_realistic_latency, float)->Iterations(kLatencyPasses)
 BENCHMARK_TEMPLATE(bm_step_realistic_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_step_worst_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_step_worst_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
+BENCHMARK_TEMPLATE(bm_step_busy_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
+BENCHMARK_TEMPLATE(bm_step_busy_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
