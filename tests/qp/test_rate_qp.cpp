@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/qp/rate_qp.hpp"
 #include "support/qp_oracle.hpp"
 #include "support/test_config.hpp"
@@ -783,6 +784,40 @@ TEST(RateQp, SolvesSlightlyInvalidButFeasibleState) {
         << "instance " << n << ": " << describe(q);
   }
   tally.print("slightly invalid state N=3");
+}
+
+
+// The N = 3 backward pass (divisions first, detail::backward3) against the general one (detail::backward),
+// bit for bit, in double and float, on random and degenerate instances (the degenerate ones make the ties
+// and the clamped minimisers where the two could part). The oracle tests above check the answer; this one
+// checks that the fast pass is the general pass.
+template <typename Scalar>
+void check_backward3_is_general(long count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (long n = 0; n < count; ++n) {
+    const Problem<double, 3> d = n % 2 == 0 ? random_problem<3>(rng) : degenerate_problem<3>(rng);
+    std::array<Scalar, 3> diff{}, weight{};
+    for (int h = 0; h < 3; ++h) {
+      const double before = h == 0 ? d.ref1 : d.command[idx(h - 1)];
+      diff[idx(h)] = static_cast<Scalar>(d.command[idx(h)] - before);
+      weight[idx(h)] = static_cast<Scalar>(d.weight[idx(h)]);
+    }
+    const auto vl = static_cast<Scalar>(d.step_min), vh = static_cast<Scalar>(d.step_max);
+    const auto al = static_cast<Scalar>(d.curvature_min), ah = static_cast<Scalar>(d.curvature_max);
+    std::array<Scalar, 3> fast{}, general{};
+    qp::detail::backward3(diff, weight, vl, vh, al, ah, fast);
+    qp::detail::backward(diff, weight, vl, vh, al, ah, general);
+    for (int h = 0; h < 3; ++h) {
+      ASSERT_TRUE(arms::detail::exactly_equal(fast[idx(h)], general[idx(h)]) &&
+                  std::signbit(fast[idx(h)]) == std::signbit(general[idx(h)]))
+          << "instance " << n << ", m_" << h << ": " << fast[idx(h)] << " vs " << general[idx(h)] << "\n" << describe(d);
+    }
+  }
+}
+
+TEST(RateQp, BackwardPassForThreeIsTheGeneralPassBitForBit) {
+  check_backward3_is_general<double>(arms::test::scaled(20000), arms::test::kSeed + 41);
+  check_backward3_is_general<float>(arms::test::scaled(20000), arms::test::kSeed + 42);
 }
 
 }  // namespace

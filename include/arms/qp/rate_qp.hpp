@@ -125,38 +125,315 @@ struct RateQpSolution {
 
 namespace detail {
 
-//! One piece of a piecewise-linear derivative: G'(u)/2 = slope * u + offset on [start, next start).
+//! A piecewise-linear, nondecreasing half-derivative G'(u)/2 = slope[i] u +
+//! offset[i] on [start[i], start[i+1]) (the last piece to +inf), held as
+//! three arrays (structure of arrays). Only [0, count) is meaningful: the
+//! arrays are deliberately left uninitialised, since every solve writes each
+//! entry before it reads it and zeroing them was a fifth of the hard path.
+template <typename Scalar, std::size_t Capacity>
+struct PieceList {
+  Scalar start[Capacity];
+  Scalar slope[Capacity];
+  Scalar offset[Capacity];
+  int count;
+};
+
+//! The minimiser over the real line of the convex piecewise quadratic whose
+//! half-derivative is `g`: the first point where g reaches 0 (g is
+//! nondecreasing and every slope is > 0, so it exists). At most count - 1
+//! comparisons and one division.
+template <typename Scalar, std::size_t Capacity>
+[[nodiscard]] Scalar argmin(const PieceList<Scalar, Capacity>& g) noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  int i = 0;
+  Scalar end = kInf;
+  for (; i + 1 < g.count; ++i) {
+    end = g.start[i + 1];
+    if (g.slope[i] * end + g.offset[i] >= Scalar(0)) break;
+  }
+  if (i + 1 == g.count) end = kInf;
+  const Scalar root = -g.offset[i] / g.slope[i];
+  return std::min(std::max(root, g.start[i]), end);
+}
+
+//! One step of the backward pass: from G_h' (`g`, minimised over [vl, vh] at
+//! mh, `unclamped` its minimiser over the real line) to
+//! G_{h-1}'(u) = w (u - d) + V_h'(u) in `next` (wd = w d). V_h' is the left
+//! branch of G_h' shifted by -ah, 0 on [mh - ah, mh - al], the right branch
+//! shifted by -al. When mh was clamped to a bound, the branch on the far side
+//! lies wholly outside [vl, vh] (v > vh - al > vh, or v < vl - ah < vl) and is
+//! replaced by the flat bottom, which keeps the extension convex and equal to
+//! V_h on [vl, vh]. Each piece is written once, with w already added: the
+//! same floating-point operations, in the same order, as shifting first and
+//! adding w afterwards. At most count + 2 pieces, count + 2 writes.
+template <typename Scalar, std::size_t In, std::size_t Out>
+void shift_and_add(const PieceList<Scalar, In>& g, Scalar unclamped, Scalar mh, Scalar vl, Scalar vh, Scalar al, Scalar ah,
+                   Scalar w, Scalar wd, PieceList<Scalar, Out>& next) noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  int n = 0;
+  int i = 0;
+  if (!(unclamped < vl)) {
+    for (; i < g.count && g.start[i] < mh; ++i, ++n) {
+      next.start[n] = g.start[i] - ah;
+      next.slope[n] = g.slope[i] + w;
+      next.offset[n] = (g.offset[i] + g.slope[i] * ah) - wd;
+    }
+  }
+  next.start[n] = (n == 0) ? -kInf : mh - ah;
+  next.slope[n] = Scalar(0) + w;
+  next.offset[n] = Scalar(0) - wd;
+  ++n;
+  if (!(unclamped > vh)) {
+    // The piece that contains mh: the last one whose start is <= mh. The
+    // left branch stopped at the first start >= mh, so it is i - 1 or i.
+    i = (i > 0) ? i - 1 : 0;
+    while (i + 1 < g.count && g.start[i + 1] <= mh) ++i;
+    for (; i < g.count; ++i, ++n) {
+      next.start[n] = (g.start[i] <= mh) ? mh - al : g.start[i] - al;
+      next.slope[n] = g.slope[i] + w;
+      next.offset[n] = (g.offset[i] + g.slope[i] * al) - wd;
+    }
+  }
+  next.count = n;
+}
+
+//! argmin(G_{h-1}') for the G_{h-1}' that shift_and_add(g, ...) would
+//! write, without writing it: the same pieces are generated in the same
+//! order and scanned as they come (a piece is tested once the next one's
+//! start, its end, is known). Same operations, so bit for bit the same
+//! result; used for G_0', which is only scanned. At most count + 2 pieces.
+template <typename Scalar, std::size_t In>
+[[nodiscard]] Scalar argmin_shifted(const PieceList<Scalar, In>& g, Scalar unclamped, Scalar mh, Scalar vl, Scalar vh,
+                                    Scalar al, Scalar ah, Scalar w, Scalar wd) noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  // The pending piece: generated, its end not yet known.
+  Scalar start = Scalar(0);
+  Scalar slope = Scalar(1);
+  Scalar offset = Scalar(0);
+  bool pending = false;
+  // Tests the pending piece against `end`; true when the minimiser is in it.
+  const auto ends_at = [&](Scalar end) noexcept { return pending && slope * end + offset >= Scalar(0); };
+  const auto root_in = [&](Scalar end) noexcept { return std::min(std::max(-offset / slope, start), end); };
+  int i = 0;
+  if (!(unclamped < vl)) {
+    for (; i < g.count && g.start[i] < mh; ++i) {
+      const Scalar next_start = g.start[i] - ah;
+      if (ends_at(next_start)) return root_in(next_start);
+      start = next_start;
+      slope = g.slope[i] + w;
+      offset = (g.offset[i] + g.slope[i] * ah) - wd;
+      pending = true;
+    }
+  }
+  {
+    const Scalar next_start = pending ? mh - ah : -kInf;
+    if (ends_at(next_start)) return root_in(next_start);
+    start = next_start;
+    slope = Scalar(0) + w;
+    offset = Scalar(0) - wd;
+    pending = true;
+  }
+  if (!(unclamped > vh)) {
+    i = (i > 0) ? i - 1 : 0;
+    while (i + 1 < g.count && g.start[i + 1] <= mh) ++i;
+    for (; i < g.count; ++i) {
+      const Scalar next_start = (g.start[i] <= mh) ? mh - al : g.start[i] - al;
+      if (ends_at(next_start)) return root_in(next_start);
+      start = next_start;
+      slope = g.slope[i] + w;
+      offset = (g.offset[i] + g.slope[i] * al) - wd;
+    }
+  }
+  return root_in(kInf);
+}
+
+//! The backward pass for any N: m[h] = argmin over [vl, vh] of G_h. Two
+//! piece lists used in turn (G_h' in one, G_{h-1}' written into the other);
+//! G_0' is only scanned. N - 1 steps, step h at most 2(N-h)+1 pieces.
+template <typename Scalar, std::size_t N>
+void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weight, Scalar vl, Scalar vh, Scalar al,
+              Scalar ah, std::array<Scalar, N>& m) noexcept {
+  constexpr std::size_t kMaxPieces = 2 * N - 1;
+  constexpr int kN = static_cast<int>(N);
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  PieceList<Scalar, kMaxPieces> list[2];
+  int current = 0;
+  {
+    const Scalar w = weight[N - 1];
+    list[0].start[0] = -kInf;
+    list[0].slope[0] = w;
+    list[0].offset[0] = -w * d[N - 1];
+    list[0].count = 1;
+  }
+  Scalar unclamped = argmin(list[0]);
+  for (int h = kN - 1;; --h) {
+    const PieceList<Scalar, kMaxPieces>& g = list[current];
+    const Scalar mh = std::min(std::max(unclamped, vl), vh);
+    m[static_cast<std::size_t>(h)] = mh;
+    if (h == 0) break;
+    const Scalar w = weight[static_cast<std::size_t>(h - 1)];
+    const Scalar wd = w * d[static_cast<std::size_t>(h - 1)];
+    if (h == 1) {
+      unclamped = argmin_shifted(g, unclamped, mh, vl, vh, al, ah, w, wd);
+    } else {
+      shift_and_add(g, unclamped, mh, vl, vh, al, ah, w, wd, list[1 - current]);
+      current = 1 - current;
+      unclamped = argmin(list[current]);
+    }
+  }
+}
+
+//! N = 3 with the divisions taken off the critical path. The slopes and
+//! offsets of every piece the backward pass can create depend on d and the
+//! weights only, never on the minimisers m_h (those only place the pieces'
+//! starts). So all of them, and their roots -offset / slope, are formed
+//! first, independently of one another (the CPU overlaps the 11 divisions),
+//! and the chain m_2 -> m_1 -> m_0 is left with comparisons and selects.
+//! Each piece, test and clamp is formed by the same floating-point
+//! operations, in the same order, as the general backward pass (argmin,
+//! shift_and_add, argmin_shifted): the result is the same bit for bit
+//! (checked against the general pass by the tests of qp/test_rate_qp.cpp).
+//! Bounded work: 11 divisions, at most 2 + 4 piece tests.
 template <typename Scalar>
-struct Piece {
-  Scalar start;
+struct Piece3 {
   Scalar slope;
   Scalar offset;
+  Scalar root;        // -offset / slope
+  Scalar root_left;   // the root of this piece shifted left into G_0'
+  Scalar root_right;  // ... shifted right
+  Scalar slope0;      // slope + w0
+  Scalar offset_left;   // (offset + slope ah) - w0 d0
+  Scalar offset_right;  // (offset + slope al) - w0 d0
 };
 
-//! A convex piecewise quadratic, stored as its (nondecreasing) half-derivative.
-template <typename Scalar, std::size_t MaxPieces>
-struct PiecewiseDerivative {
-  std::array<Piece<Scalar>, MaxPieces> piece{};
+template <typename Scalar>
+[[nodiscard]] Piece3<Scalar> piece3(Scalar slope, Scalar offset, Scalar al, Scalar ah, Scalar w0, Scalar wd0) noexcept {
+  Piece3<Scalar> q;
+  q.slope = slope;
+  q.offset = offset;
+  q.root = -offset / slope;
+  q.slope0 = slope + w0;
+  q.offset_left = (offset + slope * ah) - wd0;
+  q.offset_right = (offset + slope * al) - wd0;
+  q.root_left = -q.offset_left / q.slope0;
+  q.root_right = -q.offset_right / q.slope0;
+  return q;
+}
+
+template <typename Scalar>
+void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight, Scalar vl, Scalar vh, Scalar al,
+               Scalar ah, std::array<Scalar, 3>& m) noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  const Scalar w0 = weight[0];
+  const Scalar w1 = weight[1];
+  const Scalar w2 = weight[2];
+  const Scalar wd0 = w0 * d[0];
+  const Scalar wd1 = w1 * d[1];
+  // G_2' (one piece) and its minimiser.
+  const Scalar o2 = -w2 * d[2];
+  const Scalar u2 = std::min(std::max(-o2 / w2, -kInf), kInf);
+  // Every piece G_1' can have: the left branch, the flat bottom, the right branch.
+  const Piece3<Scalar> left = piece3(w2 + w1, (o2 + w2 * ah) - wd1, al, ah, w0, wd0);
+  const Piece3<Scalar> flat = piece3(Scalar(0) + w1, Scalar(0) - wd1, al, ah, w0, wd0);
+  const Piece3<Scalar> right = piece3(w2 + w1, (o2 + w2 * al) - wd1, al, ah, w0, wd0);
+  const Scalar flat0_slope = Scalar(0) + w0;
+  const Scalar flat0_offset = Scalar(0) - wd0;
+  const Scalar flat0_root = -flat0_offset / flat0_slope;
+
+  const Scalar m2 = std::min(std::max(u2, vl), vh);
+  m[2] = m2;
+  // G_1' as shift_and_add lays it out: [left, flat, right] less the far
+  // branch when m_2 was clamped.
+  const bool low2 = u2 < vl;
+  const bool high2 = u2 > vh;
+  const Piece3<Scalar>* piece[3];
+  Scalar start[3];
   int count = 0;
-
-  void push(Scalar start, Scalar slope, Scalar offset) noexcept { piece[static_cast<std::size_t>(count++)] = {start, slope, offset}; }
-
-  //! The minimiser over the real line: the first point where the derivative
-  //! reaches 0 (it is nondecreasing and every slope is > 0, so it exists).
-  [[nodiscard]] Scalar argmin() const noexcept {
-    constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
-    for (int i = 0; i < count; ++i) {
-      const Piece<Scalar>& p = piece[static_cast<std::size_t>(i)];
-      const bool last = (i + 1 == count);
-      const Scalar end = last ? kInf : piece[static_cast<std::size_t>(i + 1)].start;
-      if (last || p.slope * end + p.offset >= Scalar(0)) {
-        const Scalar root = -p.offset / p.slope;
-        return std::min(std::max(root, p.start), end);
-      }
-    }
-    return Scalar(0);  // unreachable: count >= 1
+  if (!low2) {
+    piece[count] = &left;
+    start[count++] = -kInf;  // -inf - ah
   }
-};
+  piece[count] = &flat;
+  start[count] = (count == 0) ? -kInf : m2 - ah;
+  ++count;
+  if (!high2) {
+    piece[count] = &right;
+    start[count++] = m2 - al;  // -inf <= m2
+  }
+  // argmin(G_1').
+  Scalar u1;
+  {
+    int i = 0;
+    Scalar end = kInf;
+    for (; i + 1 < count; ++i) {
+      end = start[i + 1];
+      if (piece[i]->slope * end + piece[i]->offset >= Scalar(0)) break;
+    }
+    if (i + 1 == count) end = kInf;
+    u1 = std::min(std::max(piece[i]->root, start[i]), end);
+  }
+  const Scalar m1 = std::min(std::max(u1, vl), vh);
+  m[1] = m1;
+  // argmin(G_0') as argmin_shifted scans it.
+  Scalar pending_start = Scalar(0);
+  Scalar pending_slope = Scalar(1);
+  Scalar pending_offset = Scalar(0);
+  Scalar pending_root = Scalar(0);
+  bool pending = false;
+  const auto ends_at = [&](Scalar end) noexcept {
+    return pending && pending_slope * end + pending_offset >= Scalar(0);
+  };
+  const auto root_in = [&](Scalar end) noexcept { return std::min(std::max(pending_root, pending_start), end); };
+  int i = 0;
+  Scalar u0 = Scalar(0);
+  bool found = false;
+  if (!(u1 < vl)) {
+    for (; i < count && start[i] < m1; ++i) {
+      const Scalar next_start = start[i] - ah;
+      if (ends_at(next_start)) {
+        u0 = root_in(next_start);
+        found = true;
+        break;
+      }
+      pending_start = next_start;
+      pending_slope = piece[i]->slope0;
+      pending_offset = piece[i]->offset_left;
+      pending_root = piece[i]->root_left;
+      pending = true;
+    }
+  }
+  if (!found) {
+    const Scalar next_start = pending ? m1 - ah : -kInf;
+    if (ends_at(next_start)) {
+      u0 = root_in(next_start);
+      found = true;
+    } else {
+      pending_start = next_start;
+      pending_slope = flat0_slope;
+      pending_offset = flat0_offset;
+      pending_root = flat0_root;
+      pending = true;
+    }
+  }
+  if (!found && !(u1 > vh)) {
+    i = (i > 0) ? i - 1 : 0;
+    while (i + 1 < count && start[i + 1] <= m1) ++i;
+    for (; i < count; ++i) {
+      const Scalar next_start = (start[i] <= m1) ? m1 - al : start[i] - al;
+      if (ends_at(next_start)) {
+        u0 = root_in(next_start);
+        found = true;
+        break;
+      }
+      pending_start = next_start;
+      pending_slope = piece[i]->slope0;
+      pending_offset = piece[i]->offset_right;
+      pending_root = piece[i]->root_right;
+    }
+  }
+  if (!found) u0 = root_in(kInf);
+  m[0] = std::min(std::max(u0, vl), vh);
+}
 
 }  // namespace detail
 
@@ -169,11 +446,16 @@ struct PiecewiseDerivative {
 //!       (|angles| <= the joint's range, T |v|, T^2 |a| <= kMaxMagnitude,
 //!       weights in [kMinWeight, kMaxWeight]); the trajectory modifier clamps
 //!       commands into that range.
+//! @note Bounded work (the maximum per call, whatever the data): the fast
+//!       path, 2N differences and 4N comparisons; else N - 1 backward steps
+//!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
+//!       2(N-1-h)+1 pieces with one division each, and the forward pass of N
+//!       clamps. For N = 3: at most 1 + 3 + 5 pieces, 3 divisions, no loop
+//!       whose trip count exceeds 5. bench_instructions counts it: the
+//!       README's table gives the median and maximum per composed step.
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
-  constexpr std::size_t kMaxPieces = 2 * N - 1;
   constexpr int kN = static_cast<int>(N);
-  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Scalar vl = problem.step_min;
   const Scalar vh = problem.step_max;
   const Scalar al = problem.curvature_min;
@@ -206,53 +488,14 @@ template <typename Scalar, std::size_t N>
     }
   }
 
-  // Backward pass: m[h] = argmin over [vl, vh] of G_h.
+  // Backward pass: m[h] = argmin over [vl, vh] of G_h. Two piece lists used
+  // in turn (G_h' in one, G_{h-1}' written into the other); G_0' is only
+  // scanned.
   std::array<Scalar, N> m{};
-  detail::PiecewiseDerivative<Scalar, kMaxPieces> g;
-  {
-    const Scalar w = problem.weight[N - 1];
-    g.push(-kInf, w, -w * d[N - 1]);
-  }
-  for (int h = kN - 1;; --h) {
-    const Scalar unclamped = g.argmin();
-    const Scalar mh = std::min(std::max(unclamped, vl), vh);
-    m[static_cast<std::size_t>(h)] = mh;
-    if (h == 0) break;
-
-    // V_h'(v): left branch of G_h' shifted by -ah, 0 on [mh - ah, mh - al],
-    // right branch shifted by -al. When mh was clamped to a bound, the branch
-    // on the far side lies wholly outside [vl, vh] (v > vh - al > vh, or
-    // v < vl - ah < vl) and is replaced by the flat bottom, which keeps the
-    // extension convex and equal to V_h on [vl, vh].
-    detail::PiecewiseDerivative<Scalar, kMaxPieces> next;
-    const bool clamped_low = unclamped < vl;
-    const bool clamped_high = unclamped > vh;
-    if (!clamped_low) {
-      for (int i = 0; i < g.count; ++i) {
-        const detail::Piece<Scalar>& q = g.piece[static_cast<std::size_t>(i)];
-        if (!(q.start < mh)) break;
-        next.push(q.start - ah, q.slope, q.offset + q.slope * ah);
-      }
-    }
-    next.push(next.count == 0 ? -kInf : mh - ah, Scalar(0), Scalar(0));
-    if (!clamped_high) {
-      int i = 0;  // the piece that contains mh
-      while (i + 1 < g.count && g.piece[static_cast<std::size_t>(i + 1)].start <= mh) ++i;
-      for (; i < g.count; ++i) {
-        const detail::Piece<Scalar>& q = g.piece[static_cast<std::size_t>(i)];
-        const Scalar start = (q.start <= mh) ? mh - al : q.start - al;
-        next.push(start, q.slope, q.offset + q.slope * al);
-      }
-    }
-    // G_{h-1}' = w_{h-1} (u - d_{h-1}) + V_h'.
-    const Scalar w = problem.weight[static_cast<std::size_t>(h - 1)];
-    const Scalar wd = w * d[static_cast<std::size_t>(h - 1)];
-    for (int i = 0; i < next.count; ++i) {
-      detail::Piece<Scalar>& q = next.piece[static_cast<std::size_t>(i)];
-      q.slope += w;
-      q.offset -= wd;
-    }
-    g = next;
+  if constexpr (N == 3) {
+    detail::backward3(d, problem.weight, vl, vh, al, ah, m);
+  } else {
+    detail::backward(d, problem.weight, vl, vh, al, ah, m);
   }
 
   // Forward pass: u_h = clamp(m_h, I(u_{h-1})). A row is reported active when
@@ -261,6 +504,8 @@ template <typename Scalar, std::size_t N>
   // of two values that differ only by rounding.
   constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
   const auto close = [](Scalar x, Scalar bound, Scalar scale) noexcept { return std::fabs(x - bound) <= scale; };
+  const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
+  const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
   solution.status = RateQpStatus::kModified;
   Scalar previous = p;
   Scalar phi_prev = problem.ref1;
@@ -280,8 +525,7 @@ template <typename Scalar, std::size_t N>
       u = std::min(std::max(mh, lo), hi);
     }
     const Scalar a = u - previous;
-    const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
-    const Scalar a_scale = kUlps * std::max({std::fabs(u), std::fabs(previous), std::fabs(al), std::fabs(ah)});
+    const Scalar a_scale = kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
     if (close(u, vl, v_scale)) solution.active_rows |= row_bit(h, RowKind::kVelocityLower);
     if (close(u, vh, v_scale)) solution.active_rows |= row_bit(h, RowKind::kVelocityUpper);
     if (close(a, al, a_scale)) solution.active_rows |= row_bit(h, RowKind::kAccelerationLower);
