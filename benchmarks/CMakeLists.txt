@@ -29,4 +29,7 @@ check_include_file_cxx(valgrind/callgrind.h ARMS_HAVE_CALLGRIND_H)
 if(ARMS_HAVE_CALLGRIND_H)
   add_executable(bench_instructions bench_instructions.cpp)
   target_link_libraries(bench_instructions PRIVATE arms::control arms_project_options benchmark::benchmark)
+  # Bind every symbol at load: a lazily bound libm call would count the dynamic linker's lookup (about 1000
+  # instructions) into the first call that reaches it.
+  target_link_options(bench_instructions PRIVATE -Wl,-z,now)
 endif()

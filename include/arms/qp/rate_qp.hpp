@@ -41,6 +41,16 @@
 //! hold to rounding): the tests compare it with a brute-force enumeration of
 //! all active sets in the original e-variables.
 //!
+//! ## Bounded work per call (N = 3, the trajectory modifier's horizon)
+//! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
+//! Otherwise: 11 divisions (every root the backward pass can need, formed
+//! before the minimisers that choose among them, detail::backward3), at most
+//! 2 + 4 piece tests (G_1' has at most 3 pieces, G_0' at most 5), and the
+//! forward pass of 3 clamps with 12 row checks. No loop runs more than 5
+//! times; nothing depends on the history. Counted per call on the realistic,
+//! busy and worst streams by benchmarks/bench_instructions.cpp (the README's
+//! instruction table).
+//!
 //! Facts of the per-joint contract that this solver keeps bit-exact:
 //!  * if e = 0 is feasible the answer is e = 0 and phi_h == c_h to the last
 //!    bit (checked first, in the same u-variables, so the fast path and the
@@ -449,10 +459,9 @@ void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weig
 //! @note Bounded work (the maximum per call, whatever the data): the fast
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
 //!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
-//!       2(N-1-h)+1 pieces with one division each, and the forward pass of N
-//!       clamps. For N = 3: at most 1 + 3 + 5 pieces, 3 divisions, no loop
-//!       whose trip count exceeds 5. bench_instructions counts it: the
-//!       README's table gives the median and maximum per composed step.
+//!       2(N-1-h)+1 pieces with one division each (N = 3: the 11 divisions
+//!       of detail::backward3 instead), and the forward pass of N clamps. No
+//!       loop runs more than 2N - 1 times (see the file comment for N = 3).
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
   constexpr int kN = static_cast<int>(N);

@@ -53,6 +53,14 @@
 //! (brake_step), because a rounding bias there would add up over the L
 //! samples of a stop. The tests state the tolerances they check.
 //!
+//! ## Bounded work per call
+//! No loop. predict_stop: 2 divisions, 1 ceil and at most 3 evaluations of the
+//! stop condition (the closed form and its +-1 check). An accepted sample adds
+//! 2 comparisons; a braking one adds brake_step (1 division, at most one
+//! nextafter) and at most one largest_safe_step (1 square root, 1 floor, 1
+//! division, 2 checks of m), braking.hpp. Counted per composed step by
+//! benchmarks/bench_instructions.cpp.
+//!
 //! ## States outside the limits (not covered by the spec)
 //! A reference that starts outside [theta_min, theta_max] (a joint resting
 //! beyond a software limit) may only move back: the test uses the bounds

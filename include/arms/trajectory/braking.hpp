@@ -60,6 +60,10 @@
 //! within T^2 |a| / 2 of y (tests/trajectory/test_braking.cpp measures at
 //! most 0.27 A at the floor itself, a few ulps in ordinary configurations).
 //!
+//! *Bounded work.* No loop: brake_step is 1 division, 2 comparisons and at
+//! most one nextafter; braking_distance 1 floor; largest_safe_step 1 square
+//! root, 1 floor, 1 division and at most 2 checks of m (the root's +-1).
+//!
 //! *Overflow.* Every quantity here is bounded by the validated magnitudes:
 //! with |theta_ref|, |y| <= R (the joint's range, JointLimits::range) the
 //! gap is <= 2 R, q = G / A <= 2 R / A <= 1 / (8 eps) and m <= sqrt(2 q):
