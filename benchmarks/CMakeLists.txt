@@ -33,3 +33,10 @@ if(ARMS_HAVE_CALLGRIND_H)
   # instructions) into the first call that reaches it.
   target_link_options(bench_instructions PRIVATE -Wl,-z,now)
 endif()
+if(ARMS_HAVE_CALLGRIND_H AND ARMS_BUILD_TESTS)
+  # Without valgrind the client requests are no-ops: the driver prepares its inputs and exits 0 (about 0.1 s);
+  # a bad argument exits 2. The counts themselves: scripts/count_instructions.sh (minutes, not in CTest).
+  add_test(NAME bench.instructions.runs COMMAND bench_instructions step worst double)
+  add_test(NAME bench.instructions.usage
+           COMMAND sh -c "\"$1\" step sideways double 2>/dev/null; test $? -eq 2" sh $<TARGET_FILE:bench_instructions>)
+endif()
