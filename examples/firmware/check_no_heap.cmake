@@ -1,0 +1,23 @@
+# Fails when FILE (an ELF image or a library) defines or references a heap allocator, sbrk,
+# operator new or exception throwing. Usage: cmake -DNM=arm-none-eabi-nm -DFILE=x.elf -P check_no_heap.cmake
+execute_process(COMMAND ${NM} -C ${FILE} RESULT_VARIABLE rc OUTPUT_VARIABLE symbols ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} ${FILE} failed: ${err}")
+endif()
+string(REPLACE "\n" ";" lines "${symbols}")
+set(found "")
+foreach(line IN LISTS lines)
+  # "address type name" or "type name" (undefined): the name is everything after the type letter.
+  if(line MATCHES "^[0-9a-fA-F ]*[A-Za-z] (.*)$")
+    set(name "${CMAKE_MATCH_1}")
+    if(name MATCHES "^(_?_?malloc|_?_?free|_?_?calloc|_?_?realloc|_malloc_r|_free_r|_calloc_r|_realloc_r|_sbrk|_sbrk_r|operator new|operator delete|__cxa_allocate_exception|__cxa_throw)([^A-Za-z0-9_]|$)")
+      list(APPEND found "${name}")
+    endif()
+  endif()
+endforeach()
+if(found)
+  list(REMOVE_DUPLICATES found)
+  list(JOIN found ", " names)
+  message(FATAL_ERROR "heap symbols in ${FILE}: ${names}")
+endif()
+message(STATUS "no heap symbols in ${FILE}")
