@@ -299,6 +299,10 @@ extern "C" int firmware_main() {
        << all.braking << ", NaN/inf commands " << all.non_finite_commands << ", beyond range " << all.out_of_range
        << ", NaN measurements " << all.non_finite_measurements << ", saturated " << all.saturated;
   line.flush();
+  line << "RAM: the 12 joint controllers " << static_cast<long>(kJointCount * sizeof(arms::JointController<float>))
+       << " bytes (" << static_cast<long>(sizeof(arms::JointController<float>)) << " each), stack used "
+       << static_cast<long>(firmware::stack_used()) << " bytes";
+  line.flush();
   line << "samples modified by step 1, per stream kind:";
   for (int i = 0; i < kKinds; ++i) line << ' ' << g_modified_by_kind[i];
   line.flush();

@@ -57,6 +57,7 @@ SECTIONS
   .stack (NOLOAD) :
   {
     . = ALIGN(8);
+    __stack_bottom__ = .;
     . = . + STACK_SIZE;
     . = ALIGN(8);
     __stack_top__ = .;

@@ -22,6 +22,9 @@ inline constexpr std::uintptr_t kSysExit = 0x18;    // report an exception to th
 inline constexpr std::uintptr_t kApplicationExit = 0x20026;   // ADP_Stopped_ApplicationExit: QEMU exits 0
 inline constexpr std::uintptr_t kRunTimeErrorUnknown = 0x20023;  // ADP_Stopped_RunTimeErrorUnknown: exits 1
 
+//! Bytes of the main stack used so far (its painted part overwritten; startup.cpp).
+unsigned long stack_used() noexcept;
+
 [[noreturn]] inline void exit(bool success) noexcept {
   for (;;) semihost(kSysExit, success ? kApplicationExit : kRunTimeErrorUnknown);
 }

@@ -9,7 +9,7 @@
 extern "C" {
 // From the linker script (mps2_an500.ld).
 extern std::uint32_t __data_load__[], __data_start__[], __data_end__[], __bss_start__[], __bss_end__[];
-extern std::uint32_t __stack_top__[];
+extern std::uint32_t __stack_bottom__[], __stack_top__[];
 extern void (*__init_array_start[])();
 extern void (*__init_array_end[])();
 
@@ -23,7 +23,16 @@ using Handler = void (*)();
 // CPACR, the Coprocessor Access Control Register: CP10 and CP11 (the FPU) are off at reset.
 constexpr std::uintptr_t kCpacr = 0xE000ED88u;
 constexpr std::uint32_t kCp10Cp11FullAccess = 0xFu << 20;
+constexpr std::uint32_t kStackPaint = 0xA5A5A5A5u;
 }  // namespace
+
+namespace firmware {
+unsigned long stack_used() noexcept {
+  const std::uint32_t* p = __stack_bottom__;
+  while (p < __stack_top__ && *p == kStackPaint) ++p;
+  return static_cast<unsigned long>(reinterpret_cast<std::uintptr_t>(__stack_top__) - reinterpret_cast<std::uintptr_t>(p));
+}
+}  // namespace firmware
 
 // The vector table at address 0 (VTOR's reset value): the initial stack pointer, then the
 // handlers. Every exception but reset is a fault here: the program uses no interrupts.
@@ -52,6 +61,10 @@ extern "C" void Reset_Handler() noexcept {
   const std::uint32_t* from = __data_load__;
   for (std::uint32_t* to = __data_start__; to < __data_end__;) *to++ = *from++;
   for (std::uint32_t* to = __bss_start__; to < __bss_end__;) *to++ = 0;
+  // Paint the stack below the current frame, to measure its high-water mark (stack_used()).
+  std::uint32_t* sp = nullptr;
+  __asm__ volatile("mov %0, sp" : "=r"(sp));
+  for (std::uint32_t* p = __stack_bottom__; p < sp - 64;) *p++ = kStackPaint;
   for (void (**ctor)() = __init_array_start; ctor < __init_array_end; ++ctor) (*ctor)();
   firmware::exit(firmware_main() == 0);
 }
