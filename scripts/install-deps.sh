@@ -4,7 +4,8 @@
 # Usage: scripts/install-deps.sh [extra-package ...]
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-          libmujoco-dev libqhull-dev libosmesa6-dev "$@")
+          libmujoco-dev libqhull-dev libosmesa6-dev gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
+          qemu-system-arm g++-aarch64-linux-gnu qemu-user "$@")
 # What each package is for (printed for the missing ones).
 why() {
   case $1 in
@@ -16,6 +17,11 @@ why() {
     python3-matplotlib) echo "the figures (Debian's matplotlib brings a few dozen packages with it)" ;;
     libmujoco-dev|libqhull-dev|libosmesa6-dev) echo "the physics simulation (MuJoCo)" ;;
     clang) echo "the fuzz targets (libFuzzer)" ;;
+    gcc-arm-none-eabi) echo "the Cortex-M7 firmware example (bare-metal cross compiler)" ;;
+    libstdc++-arm-none-eabi-newlib) echo "the Cortex-M7 firmware example (C++ headers and newlib for it)" ;;
+    qemu-system-arm) echo "runs the Cortex-M7 example in CTest (the mps2-an500 board, semihosting)" ;;
+    g++-aarch64-linux-gnu) echo "the 64-bit ARM cross build of the per-sample tests (scripts/test-aarch64.sh)" ;;
+    qemu-user) echo "runs the 64-bit ARM tests (qemu-aarch64)" ;;
     *) echo "requested" ;;
   esac
 }

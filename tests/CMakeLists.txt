@@ -1,5 +1,32 @@
-find_package(GTest REQUIRED)
+# GoogleTest: Debian's libgtest-dev. A cross build (cmake/toolchains/aarch64-linux-gnu.cmake)
+# cannot link the host's libraries: it builds GoogleTest for the target from the sources the
+# same package ships in /usr/src/googletest.
+if(CMAKE_CROSSCOMPILING)
+  set(ARMS_GOOGLETEST_SOURCE_DIR /usr/src/googletest CACHE PATH "GoogleTest sources built for the target when cross-compiling")
+  if(NOT TARGET GTest::gtest)
+    set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+    set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+    add_subdirectory(${ARMS_GOOGLETEST_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+    get_target_property(_arms_gtest_include gtest INTERFACE_INCLUDE_DIRECTORIES)
+    set_property(TARGET gtest APPEND PROPERTY INTERFACE_SYSTEM_INCLUDE_DIRECTORIES ${_arms_gtest_include})
+    if(NOT TARGET GTest::gtest)  # GoogleTest >= 1.11 defines it itself
+      add_library(GTest::gtest ALIAS gtest)
+    endif()
+  endif()
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
+
+# ARMS_TEST_AREAS: the tests/<area>/ folders whose unit tests are built (empty: all of them, and
+# the tool, package, layer, property and fuzz checks too). A list such as
+# "trajectory;qp;control;kinematics;robot" builds only those areas' test executables and
+# nothing else (scripts/test-aarch64.sh: the per-sample suites under qemu-aarch64).
+# ARMS_TEST_EXECUTABLES: only these test executables (<area>_test_<component>) of those areas
+# (empty: all); ARMS_TEST_SKIP: test executables left out.
+set(ARMS_TEST_AREAS "" CACHE STRING "Test areas to build (empty: all, with every other check)")
+set(ARMS_TEST_EXECUTABLES "" CACHE STRING "Only these test executables of ARMS_TEST_AREAS (empty: all)")
+set(ARMS_TEST_SKIP "" CACHE STRING "Test executables to leave out, e.g. kinematics_test_kdl_crosscheck")
 
 # Shared test support: a main that takes --arms-scale=N (multiplies the
 # random-instance counts; env ARMS_TEST_SCALE does the same) and helpers.
@@ -17,6 +44,10 @@ foreach(source IN LISTS ARMS_TEST_SOURCES)
     continue()
   endif()
   set(target ${area}_${name})
+  if((ARMS_TEST_AREAS AND NOT area IN_LIST ARMS_TEST_AREAS) OR target IN_LIST ARMS_TEST_SKIP OR
+     (ARMS_TEST_EXECUTABLES AND NOT target IN_LIST ARMS_TEST_EXECUTABLES))
+    continue()
+  endif()
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE arms_test_support)
   gtest_discover_tests(${target} TEST_PREFIX "${area}." DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
@@ -31,6 +62,9 @@ foreach(source IN LISTS ARMS_TEST_SOURCES)
     get_filename_component(name ${source} NAME_WE)
     get_filename_component(dir ${source} DIRECTORY)
     get_filename_component(area ${dir} NAME)
+    if(NOT TARGET ${area}_${name})
+      continue()
+    endif()
     target_sources(${area}_${name} PRIVATE support/allocation_counter.cpp)
   endif()
 endforeach()
@@ -42,6 +76,10 @@ if(TARGET kinematics_test_kdl_crosscheck)
   find_package(orocos_kdl CONFIG REQUIRED)
   target_include_directories(kinematics_test_kdl_crosscheck SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(kinematics_test_kdl_crosscheck PRIVATE ${orocos_kdl_LIBRARIES})
+endif()
+
+if(ARMS_TEST_AREAS)
+  return()  # only the areas' unit tests: no tools, packages, layers, property run or fuzzers
 endif()
 
 add_subdirectory(fuzz)

@@ -2,7 +2,8 @@
 //! @file
 //! Test-wide settings: the multiplier of randomized instance counts.
 //! Raise it for long runs: `./trajectory_test_joint_trajectory_modifier --arms-scale=100`
-//! or `ARMS_TEST_SCALE=100 ctest`.
+//! or `ARMS_TEST_SCALE=100 ctest`. A fraction lowers them (at least one instance each), for slow
+//! targets: `ARMS_TEST_SCALE=0.05` under an emulator (scripts/test-aarch64.sh).
 #pragma once
 
 #include <algorithm>
@@ -10,10 +11,12 @@
 
 namespace arms::test {
 
-long& scale_storage() noexcept;
+double& scale_storage() noexcept;
 
-//! How many random instances a test runs: its CI count times the scale.
-[[nodiscard]] inline long scaled(long ci_count) noexcept { return ci_count * scale_storage(); }
+//! How many random instances a test runs: its CI count times the scale, rounded, at least 1.
+[[nodiscard]] inline long scaled(long ci_count) noexcept {
+  return std::max(1L, static_cast<long>(static_cast<double>(ci_count) * scale_storage() + 0.5));
+}
 
 //! The base seed of every randomized test; each test derives its own from it.
 inline constexpr std::uint64_t kSeed = 20261212;
