@@ -124,6 +124,21 @@ TEST(ExtremeTargets, ReportedCase) {
   EXPECT_NEAR(r.error / 1e200, 1.0, 1e-6);
 }
 
+// Found on aarch64 (GCC contracts a * b + c into a fused multiply-add there by default): Arm 1 in
+// float, a target 2e32 m away. The pulled-in point's span rounded to just above the pull
+// threshold and ik() recursed until the stack overflowed; the pulled call no longer pulls again.
+// On a target without fused multiply-adds this passed before the fix too.
+TEST(ExtremeTargets, FarTargetIsPulledInOnceWheelArmFloat) {
+  using V3 = Eigen::Matrix<float, 3, 1>;
+  const kin::WheelArm<float> arm1(arms::robot::arms_arm1<float>());
+  const auto& p = arm1.parameters();
+  const auto r = arm1.ik({V3(-0x1.35452cp-52f, 0x1.8d3b8p+82f, -0x1.b48a98p+107f), 0x1.1f4b24p-23f}, V3::Zero());
+  EXPECT_NE(r.status, kin::IkStatus::kOk);
+  EXPECT_TRUE(std::isfinite(r.error));
+  EXPECT_NEAR(static_cast<double>(r.error) / 0x1.b48a98p+107, 1.0, 1e-3);
+  EXPECT_TRUE((inside<float, 3>(r.q, p.angle_min, p.angle_max)));
+}
+
 // The whole-body solver, from a standing pose, with far targets, far pointing lengths and far
 // contacts: finite errors, angles inside the limits, never reported reached.
 template <typename Scalar>

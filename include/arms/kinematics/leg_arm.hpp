@@ -108,6 +108,16 @@ class LegArm {
   //! @return angles inside the limits (always finite), the status, the branch and the position error
   [[nodiscard]] Result ik(const Vector3& target, const Vector3& current,
                           std::uint8_t preferred_branch = kClosestBranch) const noexcept {
+    return ik(target, current, preferred_branch, true);
+  }
+
+ private:
+  // The body of ik(). `pull_far` is false only in the call on the pulled-in target below: the
+  // pulled point's span can round to just above the threshold (a fused multiply-add in
+  // origin + rel * (far / span), which GCC contracts by default on aarch64 and Cortex-M, did so:
+  // an endless recursion), and that call must not pull again: ik() recurses one level at most.
+  [[nodiscard]] Result ik(const Vector3& target, const Vector3& current, std::uint8_t preferred_branch,
+                          bool pull_far) const noexcept {
     Result out;
     if (!detail::all_finite(target) || !detail::all_finite(current)) {
       out.q = detail::clamp_into(detail::all_finite(current) ? current : Vector3::Zero().eval(), p_.angle_min,
@@ -123,8 +133,8 @@ class LegArm {
       const Vector3 rel = target - p_.mount_position;
       const Scalar span = rel.cwiseAbs().maxCoeff();
       const Scalar far = Scalar(1e6) * std::fmax(Scalar(1), std::fabs(p_.hip_offset) + p_.thigh + p_.shank);
-      if (span > far) {
-        Result near = ik(p_.mount_position + rel * (far / span), current, preferred_branch);
+      if (pull_far && span > far) {
+        Result near = ik(p_.mount_position + rel * (far / span), current, preferred_branch, false);
         if (near.status == IkStatus::kOk) near.status = IkStatus::kUnreachable;
         const Vector3 miss = fk(near.q) - target;
         const Scalar worst = miss.cwiseAbs().maxCoeff();
@@ -217,6 +227,7 @@ class LegArm {
     return out;
   }
 
+ public:
   //! Geometric angles phi (rad) from joint angles theta: phi_j = axis_sign_j theta_j + zero_offset_j.
   [[nodiscard]] Vector3 geometric(const Vector3& q) const noexcept {
     return detail::geometric_angles(q, p_.axis_sign, p_.zero_offset);

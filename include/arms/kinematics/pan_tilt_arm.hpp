@@ -117,6 +117,16 @@ class PanTiltArm {
   //! @param current present angles, rad  @param preferred_branch 0, 1 or kClosestBranch
   [[nodiscard]] Result ik(const Vector3& target, const Vector2& current,
                           std::uint8_t preferred_branch = kClosestBranch) const noexcept {
+    return ik(target, current, preferred_branch, true);
+  }
+
+ private:
+  // The body of ik(). `pull_far` is false only in the call on the pulled-in target below: the
+  // pulled point's span can round to just above the threshold (a fused multiply-add in
+  // origin + rel * (far / span), which GCC contracts by default on aarch64 and Cortex-M, did so:
+  // an endless recursion), and that call must not pull again: ik() recurses one level at most.
+  [[nodiscard]] Result ik(const Vector3& target, const Vector2& current, std::uint8_t preferred_branch,
+                          bool pull_far) const noexcept {
     if (!detail::all_finite(target) || !detail::all_finite(current)) return invalid(current);
     // A target so far that its squares overflow (1e200): the same direction from the shoulder at a
     // distance no arm reaches (1e6 x its size), then the distance to the real target without overflow.
@@ -124,8 +134,8 @@ class PanTiltArm {
       const Vector3 rel = target - shoulder();
       const Scalar span = rel.cwiseAbs().maxCoeff();
       const Scalar far = Scalar(1e6) * std::fmax(Scalar(1), std::fabs(p_.shoulder_offset) + p_.link_length);
-      if (span > far) {
-        Result near = ik(shoulder() + rel * (far / span), current, preferred_branch);
+      if (pull_far && span > far) {
+        Result near = ik(shoulder() + rel * (far / span), current, preferred_branch, false);
         if (near.status == IkStatus::kOk) near.status = IkStatus::kUnreachable;
         const Vector3 miss = fk(near.q) - target;
         const Scalar worst = miss.cwiseAbs().maxCoeff();
@@ -153,6 +163,7 @@ class PanTiltArm {
     return out;
   }
 
+ public:
   //! Joint angles that point the end-effector along `direction` (torso frame; any length > 0).
   //! `error` is then the angle between the reached and the requested direction, rad.
   [[nodiscard]] Result ik_direction(const Vector3& direction, const Vector2& current,

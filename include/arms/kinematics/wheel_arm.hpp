@@ -147,6 +147,16 @@ class WheelArm {
   //! @param preferred_branch 0 or 1 to take it when feasible, else kClosestBranch
   [[nodiscard]] Result ik(const Target& target, const Vector3& current,
                           std::uint8_t preferred_branch = kClosestBranch) const noexcept {
+    return ik(target, current, preferred_branch, true);
+  }
+
+ private:
+  // The body of ik(). `pull_far` is false only in the call on the pulled-in target below: the
+  // pulled point's span can round to just above the threshold (a fused multiply-add in
+  // origin + rel * (far / span), which GCC contracts by default on aarch64 and Cortex-M, did so:
+  // an endless recursion), and that call must not pull again: ik() recurses one level at most.
+  [[nodiscard]] Result ik(const Target& target, const Vector3& current, std::uint8_t preferred_branch,
+                          bool pull_far) const noexcept {
     Result out;
     if (!detail::all_finite(target.position) || !std::isfinite(target.heading) || !detail::all_finite(current)) {
       out.q = detail::clamp_into(detail::all_finite(current) ? current : Vector3::Zero().eval(), p_.angle_min,
@@ -163,10 +173,10 @@ class WheelArm {
       const Vector3 rel = target.position - p_.mount_position;
       const Scalar span = rel.cwiseAbs().maxCoeff();
       const Scalar far = Scalar(1e6) * std::fmax(Scalar(1), std::fabs(p_.lateral_offset) + p_.thigh + p_.shank + p_.wheel_radius);
-      if (span > far) {
+      if (pull_far && span > far) {
         Target pulled = target;
         pulled.position = p_.mount_position + rel * (far / span);
-        Result near = ik(pulled, current, preferred_branch);
+        Result near = ik(pulled, current, preferred_branch, false);
         if (near.status == IkStatus::kOk) near.status = IkStatus::kUnreachable;
         const Vector3 miss = fk(near.q).position - target.position;
         const Scalar worst = miss.cwiseAbs().maxCoeff();
@@ -233,6 +243,7 @@ class WheelArm {
     return out;
   }
 
+ public:
   //! Geometric angles phi (rad) from joint angles: phi_j = axis_sign_j theta_j + zero_offset_j.
   [[nodiscard]] Vector3 geometric(const Vector3& q) const noexcept {
     return detail::geometric_angles(q, p_.axis_sign, p_.zero_offset);

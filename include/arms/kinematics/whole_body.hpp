@@ -295,12 +295,23 @@ class WholeBody {
   //!       step solves (one 6x6 factorisation and at most 3 bordered rows each; header comment).
   [[nodiscard]] Result solve(const Contacts& contacts, const Target& target, const Pose& start_pose,
                              const Joints& start_q) const noexcept {
+    return solve(contacts, target, start_pose, start_q, true);
+  }
+
+ private:
+  // The body of solve(). `pull_far` is false only in the call on the pulled-in points below: the
+  // pulled point's span can round to just above the threshold (a fused multiply-add in
+  // origin + rel * (far / span), which GCC contracts by default on aarch64 and Cortex-M, did so:
+  // an endless recursion), and that call must not pull again: solve() recurses one level at most.
+  [[nodiscard]] Result solve(const Contacts& contacts, const Target& target, const Pose& start_pose,
+                             const Joints& start_q, bool pull_far) const noexcept {
     // Far inputs (any finite value, e.g. 1e200, whose squares overflow): solve with each far point
     // pulled in along its direction from the start pose to 1e6 m (no arm reaches that) and the
     // pointing scaled by its largest component, then report the distances to the real points,
     // formed without overflow (capped at the largest finite).
-    if (detail::all_finite(target.position) && detail::all_finite(target.pointing) && start_pose.finite() &&
-        detail::all_finite(contacts.wheel) && detail::all_finite(contacts.foot2) && detail::all_finite(contacts.foot3)) {
+    if (pull_far && detail::all_finite(target.position) && detail::all_finite(target.pointing) &&
+        start_pose.finite() && detail::all_finite(contacts.wheel) && detail::all_finite(contacts.foot2) &&
+        detail::all_finite(contacts.foot3)) {
       const Vector3 origin = start_pose.translation();
       constexpr Scalar kFar = Scalar(1e6);
       bool far = false;
@@ -327,7 +338,7 @@ class WholeBody {
       const bool rescale = pointing_span > Scalar(0) && (pointing_span > kFar || pointing_span < Scalar(1) / kFar);
       if (rescale) near_target.pointing = target.pointing / pointing_span;
       if (far || rescale) {
-        Result near = solve(near_contacts, near_target, start_pose, start_q);
+        Result near = solve(near_contacts, near_target, start_pose, start_q, false);
         if (far && near.status == WholeBodyStatus::kOk) near.status = WholeBodyStatus::kClosest;
         const EndEffector reached = end_effector(near.pose, near.q.template segment<2>(9));
         near.position_error = distance(reached.position, target.position);
