@@ -2,7 +2,7 @@
 # Cross-builds the per-sample test suites for 64-bit ARM Linux (g++-aarch64-linux-gnu, GoogleTest
 # from Debian's sources) and runs them under qemu-aarch64 (qemu-user) through ctest. Never
 # examples, benchmarks, MuJoCo, fuzzers, the KDL cross-check, package or tool tests.
-# Usage: scripts/test-aarch64.sh [--all] [-- ctest arguments]      (build in build-aarch64/)
+# Usage: scripts/test-aarch64.sh [--all] [-- ctest arguments]   (build in build-aarch64/, or $ARMS_AARCH64_BUILD_DIR)
 #   default: the largest per-sample suites (what CI runs: cross-compiling every suite on CI's
 #            two cores takes longer than CI has);
 #   --all:   every test of the trajectory, qp, control, kinematics and robot areas.
@@ -14,7 +14,7 @@ all=0
 if [[ ${1:-} == --all ]]; then all=1; shift; fi
 if [[ ${1:-} == -- ]]; then shift; fi
 scripts/install-deps.sh g++-aarch64-linux-gnu qemu-user
-build=build-aarch64
+build=${ARMS_AARCH64_BUILD_DIR:-build-aarch64}
 executables="qp_test_rate_qp;trajectory_test_joint_trajectory_modifier;control_test_psmc;control_test_joint_controller;kinematics_test_leg_arm;robot_test_robot_controller"
 if ((all)); then executables=""; fi
 cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake \

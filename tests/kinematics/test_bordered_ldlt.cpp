@@ -6,6 +6,7 @@
 // bordered rows), W >= 0 diagonal, lambda > 0; plus well-conditioned B B^T + I systems.
 #pragma GCC diagnostic warning "-Wfloat-equal"  // the header must stay clean under it (see package tests)
 #include "arms/kinematics/detail/bordered_ldlt.hpp"
+#include "arms/detail/exact_compare.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,6 +19,15 @@
 #include "support/test_config.hpp"
 
 namespace {
+
+// Whether the compiler fuses a * b + c here (GCC contracts it by default where the target has a
+// fused multiply-add, e.g. aarch64; the library is written to be correct either way): fused,
+// (1 + 2^-30)(1 - 2^-30) - 1 is -2^-60; rounded first, the product is 1 and the sum 0.
+bool fuses_multiply_add() {
+  volatile double va = 1 + 0x1p-30, vb = 1 - 0x1p-30, vc = -1;
+  const double a = va, b = vb, c = vc;
+  return !arms::detail::exactly_equal(a * b + c, 0.0);
+}
 
 using arms::kinematics::detail::BorderedLdlt;
 
@@ -102,7 +112,13 @@ void bordered_matches_dense(std::uint64_t seed, double tolerance) {
     for (int r = m; r < 9; ++r) ASSERT_TRUE(std::fpclassify(x[r]) == FP_ZERO && !std::signbit(x[r]));  // beyond size(): +0
     if (extra == 0) {  // the fixed-size solve of the leading block gives the same numbers
       const Eigen::Matrix<Scalar, 6, 1> x6 = f.solve(Eigen::Matrix<Scalar, 6, 1>(b.template head<6>()));
-      for (int r = 0; r < 6; ++r) ASSERT_EQ(x6[r], x[r]);
+      for (int r = 0; r < 6; ++r) {
+        if (fuses_multiply_add()) {  // the two instantiations may fuse different operations
+          ASSERT_LE(std::fabs(static_cast<double>(x6[r]) - static_cast<double>(x[r])) / scale, tolerance);
+        } else {
+          ASSERT_EQ(x6[r], x[r]);
+        }
+      }
     }
     // L D L^T == a (no pivot is floored: these SPD matrices have eigenvalues >= lambda). Bound: Cholesky's
     // |L D L^T - A| <= gamma_(n+1) sqrt(a_ii a_jj), gamma_10 ~ 10 eps.
