@@ -6,8 +6,8 @@
 #   default: the largest per-sample suites (what CI runs: cross-compiling every suite on CI's
 #            two cores takes longer than CI has);
 #   --all:   every test of the trajectory, qp, control, kinematics and robot areas.
-# The random-instance counts are scaled by ARMS_TEST_SCALE (default here 0.1: qemu-user runs the
-# suites 10-30x slower than the host).
+# The random-instance counts are scaled by ARMS_TEST_SCALE (default here 0.1, to keep the
+# emulated run short).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 all=0
@@ -19,7 +19,7 @@ executables="qp_test_rate_qp;trajectory_test_joint_trajectory_modifier;control_t
 if ((all)); then executables=""; fi
 cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake \
       -DCMAKE_BUILD_TYPE=Release -DARMS_WARNINGS_AS_ERRORS=ON \
-      -DARMS_BUILD_EXAMPLES=OFF -DARMS_BUILD_BENCHMARKS=OFF -DARMS_WITH_CORTEX_M7=OFF \
+      -DARMS_BUILD_EXAMPLES=OFF -DARMS_BUILD_BENCHMARKS=OFF \
       -DARMS_TEST_AREAS="trajectory;qp;control;kinematics;robot" -DARMS_TEST_EXECUTABLES="$executables" \
       -DARMS_TEST_SKIP=kinematics_test_kdl_crosscheck >/dev/null
 build_start=$(date +%s)
