@@ -23,3 +23,4 @@ add_subdirectory(scenario)
 add_subdirectory(drivers)
 add_subdirectory(mujoco)     # before rt_runner: its --backend mujoco is built when arms_mujoco exists
 add_subdirectory(rt_runner)
+add_subdirectory(firmware)

@@ -5,7 +5,8 @@
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
           libmujoco-dev libqhull-dev libosmesa6-dev python3-dev pybind11-dev python3-pybind11 python3-numpy
-          python3-pytest "$@")
+          python3-pytest gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+          g++-aarch64-linux-gnu qemu-user "$@")
 # What each package is for (printed for the missing ones).
 why() {
   case $1 in
@@ -21,6 +22,11 @@ why() {
     pybind11-dev|python3-pybind11) echo "the Python module arms_control: the C++/Python binding (pybind11 2.10)" ;;
     python3-numpy) echo "the Python module arms_control: arrays in and out" ;;
     python3-pytest) echo "the Python module's tests (run by CTest)" ;;
+    gcc-arm-none-eabi) echo "the Cortex-M7 firmware example (bare-metal cross compiler)" ;;
+    libstdc++-arm-none-eabi-newlib) echo "the Cortex-M7 firmware example (C++ headers and newlib for it)" ;;
+    qemu-system-arm) echo "runs the Cortex-M7 example in CTest (the mps2-an500 board, semihosting)" ;;
+    g++-aarch64-linux-gnu) echo "the 64-bit ARM cross build of the per-sample tests (scripts/test-aarch64.sh)" ;;
+    qemu-user) echo "runs the 64-bit ARM tests (qemu-aarch64)" ;;
     *) echo "requested" ;;
   esac
 }
