@@ -18,7 +18,8 @@ if ! ls "$(clang++ -print-resource-dir)"/lib/linux/libclang_rt.fuzzer-*.a >/dev/
   scripts/install-deps.sh "libclang-rt-${major}-dev"
 fi
 build=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARMS_BUILD_FUZZERS=ON \
+CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DARMS_BUILD_FUZZERS=ON \
   -DARMS_BUILD_EXAMPLES=OFF -DARMS_BUILD_BENCHMARKS=OFF -DARMS_WARNINGS_AS_ERRORS=ON >/dev/null
 if (( $# > 0 )); then
   targets=("$@")
