@@ -120,6 +120,39 @@ class IkStatus(_Enum):
     JointLimit = 2
     InvalidTarget = 3
 
+class RobotConfigError(_Enum):
+    None_ = 0
+    NotConfigured = 1
+    DecimationInvalid = 2
+    JointInvalid = 3
+    KinematicsInvalid = 4
+    EncoderCheckInvalid = 5
+    StaleCheckInvalid = 6
+    KinematicsLimitsWider = 7
+    StartNotFinite = 8
+    WheelFrameInvalid = 9
+
+class ParseStatus(_Enum):
+    Ok = 0
+    MissingHeader = 1
+    UnknownColumn = 2
+    BadHeader = 3
+    FieldCount = 4
+    NotNumeric = 5
+    NotFinite = 6
+    TimeNotIncreasing = 7
+    NoKeyframes = 8
+    StreamError = 9
+    OutOfRange = 10
+    SlopeTooLarge = 11
+
+class KeyframeError(_Enum):
+    None_ = 0
+    NotFinite = 1
+    TimeNotIncreasing = 2
+    OutOfRange = 3
+    SlopeTooLarge = 4
+
 def to_string(value: _Enum) -> str:
     """The library's description of a status or error value (C++ to_string)."""
 
@@ -348,7 +381,7 @@ class Scenario:
     """Keyframes: t (s) and 14 channels a1x a1y a1z (m) a1h (rad) a2x..a4z (m) wheel_rate (rad/s)."""
     @staticmethod
     def from_array(keyframes: ArrayLike) -> Scenario:
-        """(n, 15) array; ValueError naming the keyframe and field."""
+        """(n, 15) array; ValueError naming the keyframe, the field and the KeyframeError."""
     def keyframes(self) -> np.ndarray: ...
     def to_csv(self) -> str: ...
     def __len__(self) -> int: ...
@@ -358,8 +391,9 @@ class Scenario:
     def end_time(self) -> float: ...
 
 def read_scenario(text: str) -> Scenario:
-    """Scenario CSV text; ValueError naming the line and field of bad input."""
-def read_scenario_file(path: str) -> Scenario: ...
+    """Scenario CSV text; ValueError naming the line, the field and the ParseStatus of bad input."""
+def read_scenario_file(path: str) -> Scenario:
+    """A scenario CSV file; ValueError as read_scenario (ParseStatus.StreamError for a failed read)."""
 
 class ScenarioSampler:
     def __init__(self, scenario: Scenario, initial_wheel_angle: float = 0.0, project_arm4: bool = True) -> None: ...
@@ -371,7 +405,8 @@ class ScenarioSampler:
     def end_time(self) -> float: ...
 
 class RobotController:
-    """The 12-motor ARMS controller with the library's defaults. ValueError for non-finite start angles."""
+    """The 12-motor ARMS controller with the library's defaults. ValueError for non-finite start angles
+    (RobotConfigError.StartNotFinite, naming the motor)."""
     def __init__(self, measured: ArrayLike) -> None:
         """measured: 12 encoder angles, rad, in the order of joints()."""
     def update(self, command: ArrayLike) -> Arrays:

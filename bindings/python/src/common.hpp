@@ -26,6 +26,13 @@ void bind_robot(py::module_& m);       // robot.cpp: scenario reader and sampler
 
 //! Raises ValueError with the library's text for `error` (to_string) when it is not kNone:
 //! the constructors call it before building anything, so no half-built object reaches Python.
+//! The Python name of an enum value registered in enums.cpp, "ParseStatus.NotNumeric"
+//! (str() of the Python enum value, so it always matches what Python prints).
+template <typename E>
+std::string enum_name(E value) {
+  return py::str(py::cast(value));
+}
+
 template <typename Error>
 void raise_if_invalid(Error error, const char* what) {
   if (error != Error::kNone) {

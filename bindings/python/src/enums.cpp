@@ -13,7 +13,10 @@
 #include "arms/control/psmc.hpp"
 #include "arms/control/reference_hold.hpp"
 #include "arms/kinematics/ik_status.hpp"
+#include "arms/motion/scenario.hpp"
+#include "arms/motion/scenario_csv.hpp"
 #include "arms/qp/rate_qp.hpp"
+#include "arms/robot/robot_parameters.hpp"
 #include "arms/sim/joint_plant.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 #include "arms/trajectory/joint_trajectory_modifier.hpp"
@@ -135,6 +138,39 @@ void bind_enums(py::module_& m) {
                        {"Unreachable", IkStatus::kUnreachable},
                        {"JointLimit", IkStatus::kJointLimit},
                        {"InvalidTarget", IkStatus::kInvalidTarget}});
+  using arms::robot::RobotConfigError;
+  bind_enum<RobotConfigError>(m, "RobotConfigError", "Why the robot's parameters or start angles were rejected (None_: valid).",
+                              {{"None_", RobotConfigError::kNone},
+                               {"NotConfigured", RobotConfigError::kNotConfigured},
+                               {"DecimationInvalid", RobotConfigError::kDecimationInvalid},
+                               {"JointInvalid", RobotConfigError::kJointInvalid},
+                               {"KinematicsInvalid", RobotConfigError::kKinematicsInvalid},
+                               {"EncoderCheckInvalid", RobotConfigError::kEncoderCheckInvalid},
+                               {"StaleCheckInvalid", RobotConfigError::kStaleCheckInvalid},
+                               {"KinematicsLimitsWider", RobotConfigError::kKinematicsLimitsWider},
+                               {"StartNotFinite", RobotConfigError::kStartNotFinite},
+                               {"WheelFrameInvalid", RobotConfigError::kWheelFrameInvalid}});
+  using arms::motion::ParseStatus;
+  bind_enum<ParseStatus>(m, "ParseStatus", "What went wrong while reading a scenario CSV (Ok: parsed).",
+                         {{"Ok", ParseStatus::kOk},
+                          {"MissingHeader", ParseStatus::kMissingHeader},
+                          {"UnknownColumn", ParseStatus::kUnknownColumn},
+                          {"BadHeader", ParseStatus::kBadHeader},
+                          {"FieldCount", ParseStatus::kFieldCount},
+                          {"NotNumeric", ParseStatus::kNotNumeric},
+                          {"NotFinite", ParseStatus::kNotFinite},
+                          {"TimeNotIncreasing", ParseStatus::kTimeNotIncreasing},
+                          {"NoKeyframes", ParseStatus::kNoKeyframes},
+                          {"StreamError", ParseStatus::kStreamError},
+                          {"OutOfRange", ParseStatus::kOutOfRange},
+                          {"SlopeTooLarge", ParseStatus::kSlopeTooLarge}});
+  using arms::motion::KeyframeError;
+  bind_enum<KeyframeError>(m, "KeyframeError", "Why a keyframe could not be added to a scenario (None_: added).",
+                           {{"None_", KeyframeError::kNone},
+                            {"NotFinite", KeyframeError::kNotFinite},
+                            {"TimeNotIncreasing", KeyframeError::kTimeNotIncreasing},
+                            {"OutOfRange", KeyframeError::kOutOfRange},
+                            {"SlopeTooLarge", KeyframeError::kSlopeTooLarge}});
 }
 
 }  // namespace arms_python

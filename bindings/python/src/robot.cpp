@@ -73,8 +73,30 @@ py::array_t<T> to_array(const std::array<T, N>& a) {
   return out;
 }
 
+//! ValueError text for a rejected robot configuration: the reason, the motor or arm it names
+//! (RobotConfigResult::index, only for the errors that set it), the component's own reason, and
+//! the enum value.
+std::string robot_config_message(const robot::RobotConfigResult& r) {
+  std::string text = "invalid robot configuration";
+  using E = robot::RobotConfigError;
+  if (r.error == E::kJointInvalid || r.error == E::kKinematicsLimitsWider || r.error == E::kStartNotFinite) {
+    text += " (motor " + std::to_string(r.index) + ")";
+  } else if (r.error == E::kKinematicsInvalid) {
+    text += " (arm " + std::to_string(r.index + 1) + ")";
+  }
+  text += std::string(": ") + robot::to_string(r.error);
+  if (r.error == E::kJointInvalid) {
+    text += std::string(": ") + arms::to_string(r.joint_error);
+    if (r.joint_error == arms::JointConfigError::kTrajectoryInvalid) text += std::string(": ") + arms::to_string(r.trajectory_error);
+    if (r.joint_error == arms::JointConfigError::kControllerInvalid) text += std::string(": ") + arms::to_string(r.controller_error);
+  } else if (r.error == E::kKinematicsInvalid) {
+    text += std::string(": ") + arms::kinematics::to_string(r.geometry_error);
+  }
+  return text + " (" + enum_name(r.error) + ")";
+}
+
 motion::Scenario parsed(const motion::ParseResult& r, motion::Scenario&& s) {
-  if (!r.ok()) throw py::value_error("invalid scenario: " + r.message());
+  if (!r.ok()) throw py::value_error("invalid scenario: " + r.message() + " (" + enum_name(r.status) + ")");
   return std::move(s);
 }
 
@@ -101,7 +123,8 @@ void bind_robot(py::module_& m) {
               const motion::KeyframeError e = s.check(k, &field);
               if (e != motion::KeyframeError::kNone) {
                 throw py::value_error("invalid scenario: keyframe " + std::to_string(i) + ", field " +
-                                      std::string(motion::kColumns[field]) + ": " + motion::to_string(e));
+                                      std::string(motion::kColumns[field]) + ": " + motion::to_string(e) + " (" +
+                                      enum_name(e) + ")");
               }
               (void)s.add(k);
             }
@@ -193,10 +216,7 @@ void bind_robot(py::module_& m) {
       .def(py::init([](const DoubleArray& measured) {
              Controller c(robot::arms_robot<double>(), angles_from(measured, "measured"));
              const robot::RobotConfigResult& r = c.config();
-             if (!r.ok()) {
-               throw py::value_error(std::string("invalid robot configuration (motor ") + std::to_string(r.index) +
-                                     "): " + robot::to_string(r.error));
-             }
+             if (!r.ok()) throw py::value_error(robot_config_message(r));
              return c;
            }),
            py::arg("measured"), "measured: the 12 encoder angles at start, rad (order of joints()).")
