@@ -46,19 +46,7 @@ namespace {
 // The recorded closed loop
 // ---------------------------------------------------------------------------
 
-constexpr int kDecimation = 2;  //!< controller samples per trajectory period (Tc = 0.25 ms)
 
-//! theta32 with the ARMS defaults (arms_default_gains: M = 0.025, w = 50 rad/s, H = 3/w, F = 10.6 Nm).
-template <typename Scalar>
-arms::JointControllerConfig<Scalar> joint_config() noexcept {
-  const arms::robot::JointSpec& spec = arms::robot::arms_joint(arms::robot::Joint::kTheta32);
-  arms::JointControllerConfig<Scalar> c;
-  c.limits = theta32_limits<Scalar>();
-  c.trajectory = bench_settings<Scalar>();
-  c.gains = arms::robot::arms_default_gains<Scalar>(spec);
-  c.decimation = kDecimation;
-  return c;
-}
 
 //! One closed-loop run of the realistic stream, as the timed loops replay it.
 template <typename Scalar>

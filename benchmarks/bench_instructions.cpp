@@ -51,7 +51,6 @@ namespace {
 
 constexpr int kCalibration = 16;           // empty brackets dumped first
 constexpr std::size_t kRobotPeriods = 4096;  // 2.05 s
-constexpr int kDecimation = 2;
 using arms::robot::kJointCount;
 
 //! Counts `count` calls of `call(i)`, each bracketed and dumped on its own.
@@ -101,17 +100,6 @@ int run_step(const char* stream) {
   return 0;
 }
 
-//! theta32's joint controller with the ARMS default gains (as bench_control.cpp).
-template <typename Scalar>
-arms::JointControllerConfig<Scalar> joint_config() noexcept {
-  const arms::robot::JointSpec& spec = arms::robot::arms_joint(arms::robot::Joint::kTheta32);
-  arms::JointControllerConfig<Scalar> c;
-  c.limits = theta32_limits<Scalar>();
-  c.trajectory = bench_settings<Scalar>();
-  c.gains = arms::robot::arms_default_gains<Scalar>(spec);
-  c.decimation = kDecimation;
-  return c;
-}
 
 template <typename Scalar>
 int run_psmc(const char* stream) {

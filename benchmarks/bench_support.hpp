@@ -17,6 +17,7 @@
 #include <random>
 #include <vector>
 
+#include "arms/control.hpp"
 #include "arms/robot.hpp"
 #include "arms/trajectory.hpp"
 
@@ -40,6 +41,22 @@ arms::JointLimits<Scalar> theta32_limits() noexcept {
 template <typename Scalar>
 arms::TrajectorySettings<Scalar> bench_settings(arms::TrajectoryMode mode = arms::TrajectoryMode::kPaper) noexcept {
   return {static_cast<Scalar>(kPeriod), Scalar(1), Scalar(1), mode};
+}
+
+//! Controller samples per trajectory period (Tc = 0.25 ms at T = 0.5 ms).
+constexpr int kDecimation = 2;
+
+//! theta32's joint controller with the ARMS defaults (arms_default_gains: M = 0.025, w = 50 rad/s,
+//! H = 3/w, F = 10.6 Nm).
+template <typename Scalar>
+arms::JointControllerConfig<Scalar> joint_config() noexcept {
+  const arms::robot::JointSpec& spec = arms::robot::arms_joint(arms::robot::Joint::kTheta32);
+  arms::JointControllerConfig<Scalar> c;
+  c.limits = theta32_limits<Scalar>();
+  c.trajectory = bench_settings<Scalar>();
+  c.gains = arms::robot::arms_default_gains<Scalar>(spec);
+  c.decimation = kDecimation;
+  return c;
 }
 
 // ---------------------------------------------------------------------------
