@@ -34,7 +34,7 @@ using arms::mujoco::RunOptions;
 
 constexpr const char* kUsage =
     "usage: arms_sim --experiment NAME --output-dir DIR [options]\n"
-    "  --experiment NAME        stand, exp2, exp3, exp6 or exp4 (those built: see docs/simulation.md)\n"
+    "  --experiment NAME        stand, exp2, exp3, exp6, exp4 or exp7 (those built: see docs/simulation.md)\n"
     "  --output-dir DIR         where summary.json, log.csv, arms.xml and the figures go (created)\n"
     "  --duration S             cut the scenario short after S seconds (>= 0)\n"
     "  --mass-scale X           every link mass times X (0.1..10, default 1)\n"
@@ -43,7 +43,8 @@ constexpr const char* kUsage =
     "  --trajectory-mode M      paper or no-overshoot (default)\n"
     "  --seed N                 perturbs joint friction and damping by up to +-20 % and the start pose by\n"
     "                           up to 2 mm (default 1; 0: no perturbation)\n"
-    "  --slope-deg X            exp4: the incline, deg (0..15, default 10)\n"
+    "  --slope-deg X            exp4: the incline, deg (0..15, default 10); exp7: the lawn's (0..10, default 8)\n"
+    "  --step-mm H              exp7: the step's height, mm (40..80, default 80)\n"
     "  --no-render              no filmstrip\n"
     "  --help                   this text\n";
 
@@ -128,6 +129,8 @@ int parse(int argc, char** argv, RunOptions& o) {
       o.seed = seed;
     } else if (arg == "--slope-deg") {
       r = number("--slope-deg", 0.0, 15.0, o.slope_deg);
+    } else if (arg == "--step-mm") {
+      r = number("--step-mm", 40.0, 80.0, o.step_mm);
     } else if (arg == "--no-render") {
       if (has_value) return bad("--no-render takes no value");
       o.render = false;
@@ -138,7 +141,11 @@ int parse(int argc, char** argv, RunOptions& o) {
   }
   if (!have_experiment) return bad("--experiment is required");
   if (!have_dir) return bad("--output-dir is required");
-  if (!std::isnan(o.slope_deg) && o.experiment != "exp4") return bad("--slope-deg applies to exp4 only");
+  if (!std::isnan(o.slope_deg) && o.experiment != "exp4" && o.experiment != "exp7") {
+    return bad("--slope-deg applies to exp4 and exp7 only");
+  }
+  if (!std::isnan(o.slope_deg) && o.experiment == "exp7" && o.slope_deg > 10.0) return bad("--slope-deg: exp7's lawn is 0..10");
+  if (!std::isnan(o.step_mm) && o.experiment != "exp7") return bad("--step-mm applies to exp7 only");
   return -1;
 }
 

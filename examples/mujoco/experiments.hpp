@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -18,10 +19,11 @@
 
 #include "arms/motion.hpp"
 #include "mujoco/experiment.hpp"
+#include "mujoco/terrain.hpp"
 
 namespace arms::mujoco {
 
-inline constexpr std::array<std::string_view, 5> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4"}};
+inline constexpr std::array<std::string_view, 6> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4", "exp7"}};
 
 //! stand: stand up on Arms 1-3 from the resting pose, hold 2 s, stand down.
 inline bool build_stand(const RunOptions&, Experiment& e, std::string& error) {
@@ -236,6 +238,160 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   return true;
 }
 
+namespace detail {
+//! A footprint near x that keeps the foot sphere off the step's edge region [x_step - 0.04, x_step + 0.05].
+inline double footprint(double x, const StepLawn& g) {
+  if (x > g.x_step - 0.04 && x < g.x_step + 0.05) return x < g.x_step + 0.005 ? g.x_step - 0.04 : g.x_step + 0.05;
+  return x;
+}
+//! Crawls (the static wheeled-legged walk, terrain.hpp) to torso x = target: moves of at most 0.1 m, each
+//! followed by a step of Arm 3's and Arm 2's feet to the home footprint (away from the step's edge).
+inline void crawl(TerrainPlanner& p, const StepLawn& g, double target, double foot_x) {
+  for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
+    const double d = std::clamp(target - p.torso_x(), -0.1, 0.1);
+    p.move(d, 0.6, false);
+    p.step_foot(3, footprint(p.torso_x() + foot_x, g), 0.6);
+    p.step_foot(2, footprint(p.torso_x() + foot_x, g), 0.6);
+  }
+}
+}  // namespace detail
+
+//! exp7 (the paper's Exp. 7): drive to a step (--step-mm, 40-80, default 80), step over it by pulling
+//! Arm 1's wheel up onto it and lifting the torso (on Arms 1-3) over its edge, walk across the plateau and
+//! up a sloped lawn (--slope-deg, 0-10, default 8), come back down the lawn and the plateau by wheeled
+//! driving, down the step the way it went up, and drive back to the starting side. Planned with the
+//! terrain known (terrain.hpp): the torso level, its height set by the passive wheels on the terrain,
+//! the wheel and the feet on the terrain's heights, static stability over the planned support contacts
+//! with the stated margin at every sample. Passing adds: the torso gets 0.1 m onto the lawn (x_lawn + 0.1)
+//! and ends with the wheel on the starting side of the step.
+inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
+  e.name = "exp7";
+  const double step = (std::isnan(o.step_mm) ? 80.0 : o.step_mm) * 1e-3;
+  const double slope_deg = std::isnan(o.slope_deg) ? 8.0 : o.slope_deg;
+  StepLawn g;
+  g.height = step;
+  g.slope = slope_deg * 3.14159265358979323846 / 180.0;
+  const motion::Stance stance;
+  const double r = robot::arms_arm1<double>().wheel_radius;
+  const double approach = 0.30;  // driven to the step, m
+  TerrainPlanner p(g, stance);
+  // The reach of Arm 1 and of the legs (their workspaces at these heights) sets the numbers below:
+  // Arm 1's wheel reaches x_B 0.35-0.51 m at the home height and 0.41-0.55 m 14 cm higher; a foot next
+  // to its hip (x_B -0.03..0.13 m) cannot rise above 14 cm below the torso (the folded knee).
+  const double x0 = approach;                     // the torso where the wheel is lifted
+  const double gap = std::getenv("GAP") ? std::atof(std::getenv("GAP")) : 0.10;
+  const double ahead = std::getenv("AHEAD") ? std::atof(std::getenv("AHEAD")) : 0.19;
+  g.x_step = x0 + stance.wheel_x + gap;            // the wheel's contact `gap` before the face
+  g.x_lawn = g.x_step + 0.72;
+  p = TerrainPlanner(g, stance);
+  // Drive to the step.
+  p.lift_feet(true, 1.0);
+  p.move(approach, 3.0, true);
+  p.lift_feet(false, 1.0);
+  // Pull Arm 1's wheel up onto the step, the feet ahead of the centre of mass (support: feet + passive
+  // wheels): up and 3 cm forwards (its sphere's front reaches the face only at the top), across, down
+  // 3 cm past the edge.
+  p.step_foot(3, x0 + ahead, 0.8);
+  p.step_foot(2, x0 + ahead, 0.8);
+  const double pitch = std::getenv("PITCH") ? std::atof(std::getenv("PITCH")) : 0.2;
+  const double reach = std::getenv("REACH") ? std::atof(std::getenv("REACH")) : 0.53;
+  p.pitch_up(pitch, 1.5, true);
+  const Eigen::Vector3d lifted_b = motion::KeyframeBuilder::to_torso(p.state().pose, p.state().wheel_contact);
+  p.wheel_to(motion::KeyframeBuilder::to_ground(p.state().pose, Eigen::Vector3d(reach, 0.0, std::getenv("ZB") ? std::atof(std::getenv("ZB")) : -0.21)), 1.0);
+  std::fprintf(stderr, "lifted wheel at %.3f %.3f (step %.3f, H %.3f)\n", p.state().wheel_contact.x(), p.state().wheel_contact.z(), g.x_step, step);
+  p.pitch_up(0.0, 1.5, false, p.wheel_on_ground(p.state().wheel_contact.x()));
+  p.step_foot(3, x0 + stance.foot_x, 0.8);
+  p.step_foot(2, x0 + stance.foot_x, 0.8);
+  // Walk towards the step; the feet step up onto it ahead of their hips (x_B 0.17 -> 0.31 m), then the
+  // body rolls on with them fixed until the passive wheels are 1 cm before the face (the feet then at
+  // x_B 0.01 m, behind the centre of mass), the wheel rolled back to x_B 0.49 m (within reach when raised).
+  const double t_up = g.x_step - 0.21, at_face = g.x_step + 0.09, over = g.x_step + 0.22;
+  const double lifted_height = step + 0.265;  // the passive wheels 1.5 cm above the plateau
+  detail::crawl(p, g, t_up, stance.foot_x);
+  p.step_foot(3, g.x_step - 0.04, 0.8);
+  p.step_foot(2, g.x_step - 0.04, 0.8);
+  p.step_foot(3, g.x_step + 0.10, 1.0);
+  p.step_foot(2, g.x_step + 0.10, 1.0);
+  p.roll_wheel(-0.03, 0.8);
+  for (int i = 0; i < 3; ++i) p.move((at_face - t_up) / 3.0, 0.8, false);
+  // Lift the torso on Arms 1-3 and carry it forwards over the edge; set the passive wheels down on the plateau.
+  p.shift_torso(at_face, lifted_height, 1.5);
+  p.shift_torso(over, lifted_height, 1.5);
+  p.shift_torso(over, p.rest_height(over), 1.0);
+  p.step_foot(3, over + stance.foot_x, 0.8);
+  p.step_foot(2, over + stance.foot_x, 0.8);
+  p.roll_wheel(0.09, 0.8);  // Arm 1 back to x_B 0.45 m: the lawn ahead raises the wheel (its reach there)
+  // Walk across the plateau and up the lawn until the passive wheels are 0.1 m onto it.
+  const double top = g.x_lawn + 0.25;
+  detail::crawl(p, g, top, stance.foot_x);
+  // Back down the lawn and the plateau by wheeled driving (Arms 2 and 3 lifted).
+  p.lift_feet(true, 1.0);
+  p.move(over - top, 5.0, true);
+  p.lift_feet(false, 1.0);
+  // Down the step the way it went up.
+  p.roll_wheel(-0.09, 0.8);
+  p.step_foot(3, g.x_step + 0.10, 0.8);
+  p.step_foot(2, g.x_step + 0.10, 0.8);
+  p.shift_torso(over, lifted_height, 1.0);
+  p.shift_torso(at_face, lifted_height, 1.5);
+  p.shift_torso(at_face, p.rest_height(at_face), 1.5);
+  for (int i = 0; i < 3; ++i) p.move((t_up - at_face) / 3.0, 0.8, false);
+  p.roll_wheel(0.03, 0.8);
+  p.step_foot(3, g.x_step - 0.04, 1.0);
+  p.step_foot(2, g.x_step - 0.04, 1.0);
+  p.step_foot(3, t_up + stance.foot_x, 0.8);
+  p.step_foot(2, t_up + stance.foot_x, 0.8);
+  detail::crawl(p, g, x0, stance.foot_x);
+  p.step_foot(3, x0 + ahead, 0.8);
+  p.step_foot(2, x0 + ahead, 0.8);
+  p.pitch_up(pitch, 1.5, true);
+  p.wheel_to(motion::KeyframeBuilder::to_ground(p.state().pose, lifted_b), 1.0);
+  p.pitch_up(0.0, 1.5, false, p.wheel_on_ground(p.state().wheel_contact.x()));
+  p.step_foot(3, x0 + stance.foot_x, 0.8);
+  p.step_foot(2, x0 + stance.foot_x, 0.8);
+  // Drive back past the start.
+  p.lift_feet(true, 1.0);
+  p.move(-0.3 - approach, 4.0, true);
+  p.lift_feet(false, 1.0);
+  if (!p.ok()) {
+    error = "exp7 scenario: " + p.message();
+    return false;
+  }
+  const motion::Generated gen = p.finish();
+  if (!gen.ok()) {
+    error = "exp7 scenario: " + gen.message;
+    return false;
+  }
+  const auto [margin, when] = p.check_stability(gen.scenario);
+  if (!(margin >= motion::kRequiredStabilityMargin)) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "exp7 scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", margin,
+                  motion::kRequiredStabilityMargin, when);
+    error = buf;
+    return false;
+  }
+  e.scenario = gen.scenario;
+  e.stance = stance;
+  e.planned_min_height = stance.height;
+  e.planned = p.planned();
+  e.model.extra_worldbody = g.mjcf(o.friction);
+  char buf[200];
+  std::snprintf(buf, sizeof(buf), "step %g mm at x = %.2f m, plateau %.2f m, lawn %g deg (stability margin %.3f m)",
+                step * 1e3, g.x_step, g.x_lawn - g.x_step, slope_deg, margin);
+  e.terrain = buf;
+  e.reach_x = g.x_lawn + 0.1;
+  if (std::getenv("MPS")) e.psmc_inertia[0] = e.psmc_inertia[1] = std::atof(std::getenv("MPS"));
+  if (std::getenv("DBG")) e.hook = [](World& w, double t) {
+    if (std::fmod(t, std::getenv("DT") ? std::atof(std::getenv("DT")) : 0.05) > 0.0005) return;
+    const mjModel* m = w.model(); const mjData* d = w.data();
+    std::printf("t=%.3f torso %.3f %.3f wheel %.3f %.3f f2 %.3f %.3f f3 %.3f %.3f |", t, w.torso_position().x(), w.torso_position().z(), w.site(0).x(), w.site(0).z(), w.site(1).x(), w.site(1).z(), w.site(2).x(), w.site(2).z());
+    for (int i = 0; i < d->ncon; ++i) std::printf(" %s-%s", mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1) ? mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1) : "?", mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2) ? mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2) : "?");
+    std::printf("\n");
+  };
+  e.end_x_max = g.x_step - stance.wheel_x - r - 0.02;
+  return true;
+}
+
 //! Builds experiment `o.experiment`; false and `error` when unknown or its scenario fails.
 inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& error) {
   if (o.experiment == "stand") return build_stand(o, e, error);
@@ -243,6 +399,7 @@ inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& er
   if (o.experiment == "exp3") return build_exp3(o, e, error);
   if (o.experiment == "exp6") return build_exp6(o, e, error);
   if (o.experiment == "exp4") return build_exp4(o, e, error);
+  if (o.experiment == "exp7") return build_exp7(o, e, error);
   error = "unknown experiment '" + o.experiment + "'";
   return false;
 }
