@@ -53,6 +53,8 @@ struct RunOptions {
   bool render = true;
   //! exp4's incline, deg (NaN: its default, 10; arms_sim refuses it for the other experiments).
   double slope_deg = std::numeric_limits<double>::quiet_NaN();
+  //! exp7's step height, mm (NaN: its default, 80; arms_sim refuses it for the other experiments).
+  double step_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! A planned torso pose in the ground plane at time t.

@@ -11,7 +11,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -250,8 +249,9 @@ inline void crawl(TerrainPlanner& p, const StepLawn& g, double target, double fo
   for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
     const double d = std::clamp(target - p.torso_x(), -0.1, 0.1);
     p.move(d, 0.6, false);
-    p.step_foot(3, footprint(p.torso_x() + foot_x, g), 0.6);
-    p.step_foot(2, footprint(p.torso_x() + foot_x, g), 0.6);
+    const double f = footprint(p.torso_x() + foot_x, g);
+    if (std::fabs(f - p.state().foot3.x()) > 0.01) p.step_foot(3, f, 0.6);
+    if (std::fabs(f - p.state().foot2.x()) > 0.01) p.step_foot(2, f, 0.6);
   }
 }
 }  // namespace detail
@@ -274,74 +274,86 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   const motion::Stance stance;
   const double r = robot::arms_arm1<double>().wheel_radius;
   const double approach = 0.30;  // driven to the step, m
-  TerrainPlanner p(g, stance);
-  // The reach of Arm 1 and of the legs (their workspaces at these heights) sets the numbers below:
-  // Arm 1's wheel reaches x_B 0.35-0.51 m at the home height and 0.41-0.55 m 14 cm higher; a foot next
-  // to its hip (x_B -0.03..0.13 m) cannot rise above 14 cm below the torso (the folded knee).
-  const double x0 = approach;                     // the torso where the wheel is lifted
-  const double gap = std::getenv("GAP") ? std::atof(std::getenv("GAP")) : 0.10;
-  const double ahead = std::getenv("AHEAD") ? std::atof(std::getenv("AHEAD")) : 0.19;
-  g.x_step = x0 + stance.wheel_x + gap;            // the wheel's contact `gap` before the face
+  // The numbers below are set by the reach of the arms (their workspaces at these heights): Arm 1's
+  // wheel reaches x_B 0.40-0.52 m at the home height, 0.50-0.54 m 8 cm higher; a leg's knee folds to its
+  // limit when its foot is within about 14-16 cm below the torso near the hip (x_B 0-0.13 m).
+  const double x0 = approach;                 // the torso where the wheel is lifted
+  g.x_step = x0 + stance.wheel_x + 0.07;      // the wheel's contact 7 cm before the face
   g.x_lawn = g.x_step + 0.72;
-  p = TerrainPlanner(g, stance);
+  TerrainPlanner p(g, stance);
   // Drive to the step.
   p.lift_feet(true, 1.0);
   p.move(approach, 3.0, true);
   p.lift_feet(false, 1.0);
-  // Pull Arm 1's wheel up onto the step, the feet ahead of the centre of mass (support: feet + passive
-  // wheels): up and 3 cm forwards (its sphere's front reaches the face only at the top), across, down
-  // 3 cm past the edge.
+  // Pull Arm 1's wheel up onto the step: the feet ahead of the centre of mass (support: the feet and the
+  // passive wheels), the torso pitched 0.15 rad nose-up about the passive wheels lifts the wheel with
+  // Arm 1's posture kept (Arm 1 alone cannot: theta11's limit), the wheel moved over the plateau
+  // (x_B 0.52 m, 0.21 m below the torso) and set down on it about 4 cm past the edge as the torso levels.
+  const double ahead = 0.19, pitch = 0.15;
   p.step_foot(3, x0 + ahead, 0.8);
   p.step_foot(2, x0 + ahead, 0.8);
-  const double pitch = std::getenv("PITCH") ? std::atof(std::getenv("PITCH")) : 0.2;
-  const double reach = std::getenv("REACH") ? std::atof(std::getenv("REACH")) : 0.53;
   p.pitch_up(pitch, 1.5, true);
   const Eigen::Vector3d lifted_b = motion::KeyframeBuilder::to_torso(p.state().pose, p.state().wheel_contact);
-  p.wheel_to(motion::KeyframeBuilder::to_ground(p.state().pose, Eigen::Vector3d(reach, 0.0, std::getenv("ZB") ? std::atof(std::getenv("ZB")) : -0.21)), 1.0);
-  std::fprintf(stderr, "lifted wheel at %.3f %.3f (step %.3f, H %.3f)\n", p.state().wheel_contact.x(), p.state().wheel_contact.z(), g.x_step, step);
+  p.wheel_to(motion::KeyframeBuilder::to_ground(p.state().pose, Eigen::Vector3d(0.52, 0.0, -0.21)), 1.0);
   p.pitch_up(0.0, 1.5, false, p.wheel_on_ground(p.state().wheel_contact.x()));
   p.step_foot(3, x0 + stance.foot_x, 0.8);
   p.step_foot(2, x0 + stance.foot_x, 0.8);
-  // Walk towards the step; the feet step up onto it ahead of their hips (x_B 0.17 -> 0.31 m), then the
-  // body rolls on with them fixed until the passive wheels are 1 cm before the face (the feet then at
-  // x_B 0.01 m, behind the centre of mass), the wheel rolled back to x_B 0.49 m (within reach when raised).
-  const double t_up = g.x_step - 0.21, at_face = g.x_step + 0.09, over = g.x_step + 0.22;
-  const double lifted_height = step + 0.265;  // the passive wheels 1.5 cm above the plateau
-  detail::crawl(p, g, t_up, stance.foot_x);
-  p.step_foot(3, g.x_step - 0.04, 0.8);
-  p.step_foot(2, g.x_step - 0.04, 0.8);
-  p.step_foot(3, g.x_step + 0.10, 1.0);
-  p.step_foot(2, g.x_step + 0.10, 1.0);
-  p.roll_wheel(-0.03, 0.8);
-  for (int i = 0; i < 3; ++i) p.move((at_face - t_up) / 3.0, 0.8, false);
-  // Lift the torso on Arms 1-3 and carry it forwards over the edge; set the passive wheels down on the plateau.
+  // Crawl to the face, the feet kept on the lower ground (at most 4 cm before the face), until the
+  // passive wheels are 1 cm before it (torso x_step + 0.09): the feet then behind the hips (x_B -0.13 m).
+  // Step the feet up onto the step 4.5 cm past its edge, behind the hips and the centre of mass (x_B
+  // -0.045 m), the torso pitched 0.1 rad nose-up about the passive wheels: it raises the hips 2-3 cm, which
+  // keeps the knees off their fold limit at the top of the swing (level, the feet landed short, on the
+  // edge, and slid off it when the torso rose). Then lift the rear on Arms 1-3 (the support the wheel and
+  // the feet, the centre of mass between them) until the passive wheels are 1.5 cm above the plateau,
+  // carry the torso 0.13 m over the edge with the wheel rolling along (Arm 1 keeps its reach), set the
+  // passive wheels down on the plateau.
+  const double at_face = g.x_step + 0.09, over = g.x_step + 0.22;
+  const double lifted_height = step + 0.265;
+  const double foot_up = g.x_step + 0.045, foot_down = g.x_step - 0.04, pitch_feet = 0.1;
+  const auto crawl_low = [&](double target) {  // the crawl, the feet on the lower ground
+    for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
+      p.move(std::clamp(target - p.torso_x(), -0.1, 0.1), 0.6, false);
+      const double f = std::min(detail::footprint(p.torso_x() + stance.foot_x, g), foot_down);
+      if (std::fabs(f - p.state().foot3.x()) > 0.01) p.step_foot(3, f, 0.6);
+      if (std::fabs(f - p.state().foot2.x()) > 0.01) p.step_foot(2, f, 0.6);
+    }
+  };
+  crawl_low(at_face);
+  p.pitch_up(pitch_feet, 1.0, false, p.state().wheel_contact);
+  p.swing(3, p.foot_on_ground(foot_up, p.state().foot3.y()), 1.0, 0.02);
+  p.swing(2, p.foot_on_ground(foot_up, p.state().foot2.y()), 1.0, 0.02);
+  p.pitch_up(0.0, 1.0, false, p.state().wheel_contact);
   p.shift_torso(at_face, lifted_height, 1.5);
-  p.shift_torso(over, lifted_height, 1.5);
+  p.carry(over - at_face, lifted_height, 2.0);
   p.shift_torso(over, p.rest_height(over), 1.0);
   p.step_foot(3, over + stance.foot_x, 0.8);
   p.step_foot(2, over + stance.foot_x, 0.8);
-  p.roll_wheel(0.09, 0.8);  // Arm 1 back to x_B 0.45 m: the lawn ahead raises the wheel (its reach there)
-  // Walk across the plateau and up the lawn until the passive wheels are 0.1 m onto it.
+  const double carry_dx = p.state().wheel_contact.x() - p.torso_x();
+  p.roll_wheel(0.45 - carry_dx, 0.8);  // Arm 1 back to x_B 0.45 m, mid-reach
+  // Walk across the plateau and up the lawn until the passive wheels are 0.1 m onto it, the torso
+  // pitched with the terrain between the passive wheels and the wheel (level, theta11 reaches its limit
+  // on the lawn and the robot slid back and fell).
+  p.follow_slope(true);
   const double top = g.x_lawn + 0.25;
   detail::crawl(p, g, top, stance.foot_x);
   // Back down the lawn and the plateau by wheeled driving (Arms 2 and 3 lifted).
   p.lift_feet(true, 1.0);
   p.move(over - top, 5.0, true);
   p.lift_feet(false, 1.0);
-  // Down the step the way it went up.
-  p.roll_wheel(-0.09, 0.8);
-  p.step_foot(3, g.x_step + 0.10, 0.8);
-  p.step_foot(2, g.x_step + 0.10, 0.8);
+  p.follow_slope(false);
+  // Down the step the way it went up, in reverse.
+  p.roll_wheel(carry_dx - (p.state().wheel_contact.x() - p.torso_x()), 0.8);
+  p.step_foot(3, foot_up, 1.0);
+  p.step_foot(2, foot_up, 1.0);
   p.shift_torso(over, lifted_height, 1.0);
-  p.shift_torso(at_face, lifted_height, 1.5);
+  p.carry(at_face - over, lifted_height, 2.0);
   p.shift_torso(at_face, p.rest_height(at_face), 1.5);
-  for (int i = 0; i < 3; ++i) p.move((t_up - at_face) / 3.0, 0.8, false);
-  p.roll_wheel(0.03, 0.8);
-  p.step_foot(3, g.x_step - 0.04, 1.0);
-  p.step_foot(2, g.x_step - 0.04, 1.0);
-  p.step_foot(3, t_up + stance.foot_x, 0.8);
-  p.step_foot(2, t_up + stance.foot_x, 0.8);
-  detail::crawl(p, g, x0, stance.foot_x);
+  p.pitch_up(pitch_feet, 1.0, false, p.state().wheel_contact);
+  p.swing(3, p.foot_on_ground(foot_down, p.state().foot3.y()), 1.0, 0.02);
+  p.swing(2, p.foot_on_ground(foot_down, p.state().foot2.y()), 1.0, 0.02);
+  p.pitch_up(0.0, 1.0, false, p.state().wheel_contact);
+  crawl_low(x0);
+  // Arm 1's wheel down the step the way it went up.
   p.step_foot(3, x0 + ahead, 0.8);
   p.step_foot(2, x0 + ahead, 0.8);
   p.pitch_up(pitch, 1.5, true);
@@ -380,14 +392,6 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
                 step * 1e3, g.x_step, g.x_lawn - g.x_step, slope_deg, margin);
   e.terrain = buf;
   e.reach_x = g.x_lawn + 0.1;
-  if (std::getenv("MPS")) e.psmc_inertia[0] = e.psmc_inertia[1] = std::atof(std::getenv("MPS"));
-  if (std::getenv("DBG")) e.hook = [](World& w, double t) {
-    if (std::fmod(t, std::getenv("DT") ? std::atof(std::getenv("DT")) : 0.05) > 0.0005) return;
-    const mjModel* m = w.model(); const mjData* d = w.data();
-    std::printf("t=%.3f torso %.3f %.3f wheel %.3f %.3f f2 %.3f %.3f f3 %.3f %.3f |", t, w.torso_position().x(), w.torso_position().z(), w.site(0).x(), w.site(0).z(), w.site(1).x(), w.site(1).z(), w.site(2).x(), w.site(2).z());
-    for (int i = 0; i < d->ncon; ++i) std::printf(" %s-%s", mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1) ? mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1) : "?", mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2) ? mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2) : "?");
-    std::printf("\n");
-  };
   e.end_x_max = g.x_step - stance.wheel_x - r - 0.02;
   return true;
 }

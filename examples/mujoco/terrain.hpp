@@ -123,6 +123,7 @@ class TerrainPlanner {
       const double x = x0 + d * motion::detail::smoothstep(s);
       st_.pose.x = x;
       st_.pose.height = rest_height(x);
+      if (follow_) settle(x);
       const double wx = x + wheel_dx_;
       st_.wheel_contact = wheel_on_ground(wx);
       const double slope = (g_.sphere_centre_z(wx + 1e-4, r) - g_.sphere_centre_z(wx - 1e-4, r)) / 2e-4;
@@ -133,6 +134,44 @@ class TerrainPlanner {
         st_.foot3 = motion::KeyframeBuilder::to_ground(st_.pose, lifted3_);
       }
       add(t0 + s * duration, lifted ? (kWheel | kPassive) : kAll);
+    }
+  }
+  //! The torso pitched with the terrain (follow_slope(true)): nose-up by the terrain's incline between
+  //! the passive wheels and Arm 1's wheel, the passive wheels resting on it, the torso's x = x.
+  void follow_slope(bool on) noexcept { follow_ = on; }
+  void settle(double x) noexcept {
+    const robot::PassiveWheels& pw = masses_.passive;
+    const Eigen::Vector3d axle_b(pw.axle_x, 0.0, pw.axle_z);
+    double pitch = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      st_.pose.pitch = -pitch;
+      const Eigen::Vector3d a = st_.pose.rotation() * axle_b;
+      const double xp = x + a.x(), xw = x + wheel_dx_;
+      pitch = std::atan2(g_.ground(xw) - g_.ground(xp), xw - xp);
+      st_.pose.pitch = -pitch;
+      const Eigen::Vector3d a2 = st_.pose.rotation() * axle_b;
+      st_.pose.x = x;
+      st_.pose.height = g_.sphere_centre_z(x + a2.x(), pw.radius) - a2.z();
+    }
+  }
+  //! Carries the torso by d along x at `height` (raised: the passive wheels off) in `duration`
+  //! (smoothstep), the feet fixed and the wheel rolling with the torso (Arm 1 keeps its reach): the
+  //! support is the wheel and the feet.
+  void carry(double d, double height, double duration) {
+    const double x0 = st_.pose.x, t0 = t_;
+    const int n = 8;
+    const double r = model_.body.arm1.wheel_radius;
+    for (int k = 1; k <= n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      const double x = x0 + d * motion::detail::smoothstep(s);
+      st_.pose.x = x;
+      st_.pose.height = height;
+      const double wx = x + wheel_dx_;
+      st_.wheel_contact = wheel_on_ground(wx);
+      const double slope = (g_.sphere_centre_z(wx + 1e-4, r) - g_.sphere_centre_z(wx - 1e-4, r)) / 2e-4;
+      const double speed = k == n ? 0.0 : d * 6.0 * s * (1.0 - s) / duration;
+      st_.wheel_rate = speed * std::sqrt(1.0 + slope * slope) / r;
+      add(t0 + s * duration, kWheel | kFoot2 | kFoot3);
     }
   }
   //! Swings foot 2 or 3 (or the wheel: 1) to the ground point `to`: up `clearance` above the higher of
@@ -192,7 +231,7 @@ class TerrainPlanner {
   //! torso frame (it is lifted with the nose: the support is the feet and the passive wheels), else it
   //! stays on the ground (the landing). Nose-up raises the wheel by about 0.55 m x sin(pitch) while the
   //! arm keeps its posture: Arm 1 alone cannot lift its wheel 10 cm on its branch (theta11's limit).
-  void pitch_up(double pitch, double duration, bool carry_wheel, const Eigen::Vector3d& wheel_ground = {}) {
+  void pitch_up(double pitch, double duration, bool carry_wheel, const Eigen::Vector3d& wheel_ground = Eigen::Vector3d::Zero()) {
     const robot::PassiveWheels& pw = masses_.passive;
     const Eigen::Vector3d axle_b(pw.axle_x, 0.0, pw.axle_z);
     const Eigen::Vector3d axle_g = motion::KeyframeBuilder::to_ground(st_.pose, axle_b);
@@ -205,7 +244,7 @@ class TerrainPlanner {
     st_.wheel_contact = carry_wheel ? motion::KeyframeBuilder::to_ground(st_.pose, wheel_b) : wheel_ground;
     wheel_dx_ = st_.wheel_contact.x() - st_.pose.x;
     pitched_ = pitch > 0.0;
-    add(t_ + duration, carry_wheel || pitched_ ? (kFoot2 | kFoot3 | kPassive) : kAll);
+    add(t_ + duration, carry_wheel ? (kFoot2 | kFoot3 | kPassive) : kAll);
   }
   //! Moves the wheel (in the air) to the ground-frame point `to`, the torso still. The feet and the
   //! passive wheels support.
@@ -341,6 +380,7 @@ class TerrainPlanner {
   double t_ = 0.0;
   bool raised_ = false;
   bool pitched_ = false;
+  bool follow_ = false;
   bool failed_ = false;
   std::string message_;
   std::vector<double> times_, xs_, pitches_;
