@@ -278,6 +278,11 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   // wheel reaches x_B 0.40-0.52 m at the home height, 0.50-0.54 m 8 cm higher; a leg's knee folds to its
   // limit when its foot is within about 14-16 cm below the torso near the hip (x_B 0-0.13 m).
   const double x0 = approach;                 // the torso where the wheel is lifted
+  // The torso lags its plan by 2-4 cm when it gets to the face (the crawl's wheel slip, open loop): the
+  // step-up is planned 2 cm further on (the passive wheels 1 cm into the face, the feet 6.5 cm past the
+  // edge), so the feet land 2.5-4.5 cm past it; planned at the face, they landed on the edge at mass x0.9
+  // and seed 3 and slid off as the rear rose.
+  const double kLag = 0.02;
   g.x_step = x0 + stance.wheel_x + 0.07;      // the wheel's contact 7 cm before the face
   g.x_lawn = g.x_step + 0.72;
   TerrainPlanner p(g, stance);
@@ -307,9 +312,10 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   // the feet, the centre of mass between them) until the passive wheels are 1.5 cm above the plateau,
   // carry the torso 0.13 m over the edge with the wheel rolling along (Arm 1 keeps its reach), set the
   // passive wheels down on the plateau.
-  const double at_face = g.x_step + 0.09, over = g.x_step + 0.22;
+  const double at_face = g.x_step + 0.09 + kLag, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
   const double lifted_height = step + 0.265;
-  const double foot_up = g.x_step + 0.045, foot_down = g.x_step - 0.04, pitch_feet = 0.1;
+  const double foot_up = g.x_step + 0.045 + kLag, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
+  const double pitch_feet = 0.1;
   const auto crawl_low = [&](double target) {  // the crawl, the feet on the lower ground
     for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
       p.move(std::clamp(target - p.torso_x(), -0.1, 0.1), 0.6, false);
@@ -343,11 +349,11 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   p.follow_slope(false);
   // Down the step the way it went up, in reverse.
   p.roll_wheel(carry_dx - (p.state().wheel_contact.x() - p.torso_x()), 0.8);
-  p.step_foot(3, foot_up, 1.0);
-  p.step_foot(2, foot_up, 1.0);
+  p.step_foot(3, foot_back, 1.0);
+  p.step_foot(2, foot_back, 1.0);
   p.shift_torso(over, lifted_height, 1.0);
-  p.carry(at_face - over, lifted_height, 2.0);
-  p.shift_torso(at_face, p.rest_height(at_face), 1.5);
+  p.carry(at_face_back - over, lifted_height, 2.0);
+  p.shift_torso(at_face_back, p.rest_height(at_face_back), 1.5);
   p.pitch_up(pitch_feet, 1.0, false, p.state().wheel_contact);
   p.swing(3, p.foot_on_ground(foot_down, p.state().foot3.y()), 1.0, 0.02);
   p.swing(2, p.foot_on_ground(foot_down, p.state().foot2.y()), 1.0, 0.02);

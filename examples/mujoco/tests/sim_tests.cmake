@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The arms_sim runs CTest makes (included by examples/mujoco/CMakeLists.txt). Release: each experiment
-# (shortened where needed, rendering off) asserts "passed"; about 1 min in all on a 2-core machine.
+# (shortened where needed, rendering off) asserts "passed"; about 1.2 min in all on a 2-core machine.
 # Sanitizer builds (ARMS_SANITIZE): the model test, the option tests and a 2 s stand only (the
 # instrumented loop is several times slower; the physics is the same).
 set(_sim_script ${CMAKE_CURRENT_SOURCE_DIR}/tests/sim_test.cmake)
@@ -19,6 +19,9 @@ arms_sim_test(bad_mode bad --experiment stand --output-dir ${_sim_work}/bad --tr
 arms_sim_test(missing_dir bad --experiment stand)
 arms_sim_test(bad_slope bad --experiment exp4 --output-dir ${_sim_work}/bad --slope-deg 16)
 arms_sim_test(slope_elsewhere bad --experiment exp2 --output-dir ${_sim_work}/bad --slope-deg 5)
+arms_sim_test(bad_step bad --experiment exp7 --output-dir ${_sim_work}/bad --step-mm 90)
+arms_sim_test(bad_lawn bad --experiment exp7 --output-dir ${_sim_work}/bad --slope-deg 12)
+arms_sim_test(step_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad --step-mm 60)
 if(ARMS_SANITIZE)
   arms_sim_test(stand_short keys --experiment stand --duration 2)
 else()
@@ -28,4 +31,5 @@ else()
   arms_sim_test(exp3 run --experiment exp3)
   arms_sim_test(exp6 run --experiment exp6)
   arms_sim_test(exp4 run --experiment exp4)
+  arms_sim_test(exp7 run --experiment exp7)  # the whole 88 s course: about 11 s on an idle 2-core machine
 endif()
