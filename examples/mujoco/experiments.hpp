@@ -260,9 +260,9 @@ inline void crawl(TerrainPlanner& p, const StepLawn& g, double target, double fo
 //! Arm 1's wheel up onto it and lifting the torso (on Arms 1-3) over its edge, walk across the plateau and
 //! up a sloped lawn (--slope-deg, 0-10, default 8), come back down the lawn and the plateau by wheeled
 //! driving, down the step the way it went up, and drive back to the starting side. Planned with the
-//! terrain known (terrain.hpp): the torso level, its height set by the passive wheels on the terrain,
-//! the wheel and the feet on the terrain's heights, static stability over the planned support contacts
-//! with the stated margin at every sample. Passing adds: the torso gets 0.1 m onto the lawn (x_lawn + 0.1)
+//! terrain known (terrain.hpp): the torso level on the step and the plateau, pitched with the lawn on it,
+//! its height set by the passive wheels on the terrain, the wheel and the feet on the terrain's heights,
+//! static stability over the planned support contacts with the stated margin at every sample. Passing adds: the torso gets 0.1 m onto the lawn (x_lawn + 0.1)
 //! and ends with the wheel on the starting side of the step.
 inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp7";
@@ -315,7 +315,7 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   const double at_face = g.x_step + 0.09 + kLag, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
   const double lifted_height = step + 0.265;
   const double foot_up = g.x_step + 0.045 + kLag, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
-  const double pitch_feet = 0.1;
+  const double pitch_feet = 0.1 * std::clamp((step - 0.04) / 0.04, 0.0, 1.0);
   const auto crawl_low = [&](double target) {  // the crawl, the feet on the lower ground
     for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
       p.move(std::clamp(target - p.torso_x(), -0.1, 0.1), 0.6, false);

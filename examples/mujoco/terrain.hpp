@@ -12,14 +12,17 @@
 //!
 //! ## The plan (TerrainPlanner)
 //! The generators' vocabulary (motion::KeyframeBuilder: ground-frame torso pose, wheel contact, feet),
-//! with the torso kept level and its height set by the passive wheels resting on the terrain; the
+//! with the torso level (or, with follow_slope(), pitched with the terrain between the passive wheels
+//! and Arm 1's wheel; or pitched nose-up about the passive wheels by pitch_up()), its height set by the
+//! passive wheels resting on the terrain; the
 //! wheel's and the feet's heights follow the terrain (a sphere of the wheel's radius, of the foot's, on
 //! it). Moves: the body rolls on the active wheel and the passive wheels (wheel rate = the wheel centre's
 //! path speed / r, the path on the terrain), the feet fixed on the ground or lifted; swings lift one foot
 //! (or the wheel) over its way and set it down on the terrain; posture shifts move the torso over fixed
 //! contacts (raising it lifts the passive wheels off). Every segment records which contacts support the
 //! robot during it (SupportMask), and check_stability() checks the centre of mass over their polygon
-//! with the stated margin at every 0.5 ms sample (the torso is level, so the weight acts straight down).
+//! with the stated margin at every 0.5 ms sample (the contacts and the centre of mass turned by the
+//! torso's pitch into the ground frame, where the weight acts straight down).
 #pragma once
 
 #include <algorithm>
