@@ -26,7 +26,7 @@ def run(sim, work, experiment, args):
 TERRAIN_CASES = {
     "exp4": [["--slope-deg", v] for v in ("0", "5", "15")] +
             [["--slope-deg", "15", "--friction", "0.5"], ["--slope-deg", "15", "--mass-scale", "1.2", "--friction", "0.5"]],
-    "exp7": [["--step-mm", v] for v in ("40", "60")] + [["--slope-deg", v] for v in ("6", "10")] +
+    "exp7": [["--step-mm", v] for v in ("40", "50", "60", "70")] + [["--slope-deg", v] for v in ("6", "10")] +
             [["--step-mm", "80", "--slope-deg", "10", "--friction", "0.5"],
              ["--step-mm", "80", "--slope-deg", "10", "--mass-scale", "1.2", "--friction", "0.5"]],
 }
