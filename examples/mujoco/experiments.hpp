@@ -18,10 +18,11 @@
 
 #include "arms/motion.hpp"
 #include "mujoco/experiment.hpp"
+#include "mujoco/terrain.hpp"
 
 namespace arms::mujoco {
 
-inline constexpr std::array<std::string_view, 5> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4"}};
+inline constexpr std::array<std::string_view, 6> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4", "exp7"}};
 
 //! stand: stand up on Arms 1-3 from the resting pose, hold 2 s, stand down.
 inline bool build_stand(const RunOptions&, Experiment& e, std::string& error) {
@@ -236,6 +237,171 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   return true;
 }
 
+namespace detail {
+//! A footprint near x that keeps the foot sphere off the step's edge region [x_step - 0.04, x_step + 0.05].
+inline double footprint(double x, const StepLawn& g) {
+  if (x > g.x_step - 0.04 && x < g.x_step + 0.05) return x < g.x_step + 0.005 ? g.x_step - 0.04 : g.x_step + 0.05;
+  return x;
+}
+//! Crawls (the static wheeled-legged walk, terrain.hpp) to torso x = target: moves of at most 0.1 m, each
+//! followed by a step of Arm 3's and Arm 2's feet to the home footprint (away from the step's edge).
+inline void crawl(TerrainPlanner& p, const StepLawn& g, double target, double foot_x) {
+  for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
+    const double d = std::clamp(target - p.torso_x(), -0.1, 0.1);
+    p.move(d, 0.6, false);
+    const double f = footprint(p.torso_x() + foot_x, g);
+    if (std::fabs(f - p.state().foot3.x()) > 0.01) p.step_foot(3, f, 0.6);
+    if (std::fabs(f - p.state().foot2.x()) > 0.01) p.step_foot(2, f, 0.6);
+  }
+}
+}  // namespace detail
+
+//! exp7 (the paper's Exp. 7): drive to a step (--step-mm, 40-80, default 80), step over it by pulling
+//! Arm 1's wheel up onto it and lifting the torso (on Arms 1-3) over its edge, walk across the plateau and
+//! up a sloped lawn (--slope-deg, 0-10, default 8), come back down the lawn and the plateau by wheeled
+//! driving, down the step the way it went up, and drive back to the starting side. Planned with the
+//! terrain known (terrain.hpp): the torso level on the step and the plateau, pitched with the lawn on it,
+//! its height set by the passive wheels on the terrain, the wheel and the feet on the terrain's heights,
+//! static stability over the planned support contacts with the stated margin at every sample. Passing adds: the torso gets 0.1 m onto the lawn (x_lawn + 0.1)
+//! and ends with the wheel on the starting side of the step.
+inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
+  e.name = "exp7";
+  const double step = (std::isnan(o.step_mm) ? 80.0 : o.step_mm) * 1e-3;
+  const double slope_deg = std::isnan(o.slope_deg) ? 8.0 : o.slope_deg;
+  StepLawn g;
+  g.height = step;
+  g.slope = slope_deg * 3.14159265358979323846 / 180.0;
+  const motion::Stance stance;
+  const double r = robot::arms_arm1<double>().wheel_radius;
+  const double approach = 0.30;  // driven to the step, m
+  // The numbers below are set by the reach of the arms (their workspaces at these heights): Arm 1's
+  // wheel reaches x_B 0.40-0.52 m at the home height, 0.50-0.54 m 8 cm higher; a leg's knee folds to its
+  // limit when its foot is within about 14-16 cm below the torso near the hip (x_B 0-0.13 m).
+  const double x0 = approach;                 // the torso where the wheel is lifted
+  // The torso lags its plan by 2-4 cm when it gets to the face (the crawl's wheel slip, open loop): the
+  // step-up is planned 2 cm further on (the passive wheels 1 cm into the face, the feet 6.5 cm past the
+  // edge), so the feet land 2.5-4.5 cm past it; planned at the face, they landed on the edge at mass x0.9
+  // and seed 3 and slid off as the rear rose.
+  const double kLag = 0.02;
+  g.x_step = x0 + stance.wheel_x + 0.07;      // the wheel's contact 7 cm before the face
+  g.x_lawn = g.x_step + 0.72;
+  TerrainPlanner p(g, stance);
+  // Drive to the step.
+  p.lift_feet(true, 1.0);
+  p.move(approach, 3.0, true);
+  p.lift_feet(false, 1.0);
+  // Pull Arm 1's wheel up onto the step: the feet ahead of the centre of mass (support: the feet and the
+  // passive wheels), the torso pitched 0.15 rad nose-up about the passive wheels lifts the wheel with
+  // Arm 1's posture kept (Arm 1 alone cannot: theta11's limit), the wheel moved over the plateau
+  // (x_B 0.52 m, 0.21 m below the torso) and set down on it about 4 cm past the edge as the torso levels.
+  const double ahead = 0.19, pitch = 0.15;
+  p.step_foot(3, x0 + ahead, 0.8);
+  p.step_foot(2, x0 + ahead, 0.8);
+  p.pitch_up(pitch, 1.5, true);
+  const Eigen::Vector3d lifted_b = motion::KeyframeBuilder::to_torso(p.state().pose, p.state().wheel_contact);
+  p.wheel_to(motion::KeyframeBuilder::to_ground(p.state().pose, Eigen::Vector3d(0.52, 0.0, -0.21)), 1.0);
+  p.pitch_up(0.0, 1.5, false, p.wheel_on_ground(p.state().wheel_contact.x()));
+  p.step_foot(3, x0 + stance.foot_x, 0.8);
+  p.step_foot(2, x0 + stance.foot_x, 0.8);
+  // Crawl to the face, the feet kept on the lower ground (at most 4 cm before the face), until the
+  // passive wheels are 1 cm before it (torso x_step + 0.09): the feet then behind the hips (x_B -0.13 m).
+  // Step the feet up onto the step 4.5 cm past its edge, behind the hips and the centre of mass (x_B
+  // -0.045 m), the torso pitched 0.1 rad nose-up about the passive wheels: it raises the hips 2-3 cm, which
+  // keeps the knees off their fold limit at the top of the swing (level, the feet landed short, on the
+  // edge, and slid off it when the torso rose). Then lift the rear on Arms 1-3 (the support the wheel and
+  // the feet, the centre of mass between them) until the passive wheels are 1.5 cm above the plateau,
+  // carry the torso 0.13 m over the edge with the wheel rolling along (Arm 1 keeps its reach), set the
+  // passive wheels down on the plateau.
+  const double at_face = g.x_step + 0.09 + kLag, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
+  const double lifted_height = step + 0.265;
+  const double foot_up = g.x_step + 0.045 + kLag, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
+  const double pitch_feet = 0.1 * std::clamp((step - 0.04) / 0.04, 0.0, 1.0);
+  const auto crawl_low = [&](double target) {  // the crawl, the feet on the lower ground
+    for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
+      p.move(std::clamp(target - p.torso_x(), -0.1, 0.1), 0.6, false);
+      const double f = std::min(detail::footprint(p.torso_x() + stance.foot_x, g), foot_down);
+      if (std::fabs(f - p.state().foot3.x()) > 0.01) p.step_foot(3, f, 0.6);
+      if (std::fabs(f - p.state().foot2.x()) > 0.01) p.step_foot(2, f, 0.6);
+    }
+  };
+  crawl_low(at_face);
+  p.pitch_up(pitch_feet, 1.0, false, p.state().wheel_contact);
+  p.swing(3, p.foot_on_ground(foot_up, p.state().foot3.y()), 1.0, 0.02);
+  p.swing(2, p.foot_on_ground(foot_up, p.state().foot2.y()), 1.0, 0.02);
+  p.pitch_up(0.0, 1.0, false, p.state().wheel_contact);
+  p.shift_torso(at_face, lifted_height, 1.5);
+  p.carry(over - at_face, lifted_height, 2.0);
+  p.shift_torso(over, p.rest_height(over), 1.0);
+  p.step_foot(3, over + stance.foot_x, 0.8);
+  p.step_foot(2, over + stance.foot_x, 0.8);
+  const double carry_dx = p.state().wheel_contact.x() - p.torso_x();
+  p.roll_wheel(0.45 - carry_dx, 0.8);  // Arm 1 back to x_B 0.45 m, mid-reach
+  // Walk across the plateau and up the lawn until the passive wheels are 0.1 m onto it, the torso
+  // pitched with the terrain between the passive wheels and the wheel (level, theta11 reaches its limit
+  // on the lawn and the robot slid back and fell).
+  p.follow_slope(true);
+  const double top = g.x_lawn + 0.25;
+  detail::crawl(p, g, top, stance.foot_x);
+  // Back down the lawn and the plateau by wheeled driving (Arms 2 and 3 lifted).
+  p.lift_feet(true, 1.0);
+  p.move(over - top, 5.0, true);
+  p.lift_feet(false, 1.0);
+  p.follow_slope(false);
+  // Down the step the way it went up, in reverse.
+  p.roll_wheel(carry_dx - (p.state().wheel_contact.x() - p.torso_x()), 0.8);
+  p.step_foot(3, foot_back, 1.0);
+  p.step_foot(2, foot_back, 1.0);
+  p.shift_torso(over, lifted_height, 1.0);
+  p.carry(at_face_back - over, lifted_height, 2.0);
+  p.shift_torso(at_face_back, p.rest_height(at_face_back), 1.5);
+  p.pitch_up(pitch_feet, 1.0, false, p.state().wheel_contact);
+  p.swing(3, p.foot_on_ground(foot_down, p.state().foot3.y()), 1.0, 0.02);
+  p.swing(2, p.foot_on_ground(foot_down, p.state().foot2.y()), 1.0, 0.02);
+  p.pitch_up(0.0, 1.0, false, p.state().wheel_contact);
+  crawl_low(x0);
+  // Arm 1's wheel down the step the way it went up.
+  p.step_foot(3, x0 + ahead, 0.8);
+  p.step_foot(2, x0 + ahead, 0.8);
+  p.pitch_up(pitch, 1.5, true);
+  p.wheel_to(motion::KeyframeBuilder::to_ground(p.state().pose, lifted_b), 1.0);
+  p.pitch_up(0.0, 1.5, false, p.wheel_on_ground(p.state().wheel_contact.x()));
+  p.step_foot(3, x0 + stance.foot_x, 0.8);
+  p.step_foot(2, x0 + stance.foot_x, 0.8);
+  // Drive back past the start.
+  p.lift_feet(true, 1.0);
+  p.move(-0.3 - approach, 4.0, true);
+  p.lift_feet(false, 1.0);
+  if (!p.ok()) {
+    error = "exp7 scenario: " + p.message();
+    return false;
+  }
+  const motion::Generated gen = p.finish();
+  if (!gen.ok()) {
+    error = "exp7 scenario: " + gen.message;
+    return false;
+  }
+  const auto [margin, when] = p.check_stability(gen.scenario);
+  if (!(margin >= motion::kRequiredStabilityMargin)) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "exp7 scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", margin,
+                  motion::kRequiredStabilityMargin, when);
+    error = buf;
+    return false;
+  }
+  e.scenario = gen.scenario;
+  e.stance = stance;
+  e.planned_min_height = stance.height;
+  e.planned = p.planned();
+  e.model.extra_worldbody = g.mjcf(o.friction);
+  char buf[200];
+  std::snprintf(buf, sizeof(buf), "step %g mm at x = %.2f m, plateau %.2f m, lawn %g deg (stability margin %.3f m)",
+                step * 1e3, g.x_step, g.x_lawn - g.x_step, slope_deg, margin);
+  e.terrain = buf;
+  e.reach_x = g.x_lawn + 0.1;
+  e.end_x_max = g.x_step - stance.wheel_x - r - 0.02;
+  return true;
+}
+
 //! Builds experiment `o.experiment`; false and `error` when unknown or its scenario fails.
 inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& error) {
   if (o.experiment == "stand") return build_stand(o, e, error);
@@ -243,6 +409,7 @@ inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& er
   if (o.experiment == "exp3") return build_exp3(o, e, error);
   if (o.experiment == "exp6") return build_exp6(o, e, error);
   if (o.experiment == "exp4") return build_exp4(o, e, error);
+  if (o.experiment == "exp7") return build_exp7(o, e, error);
   error = "unknown experiment '" + o.experiment + "'";
   return false;
 }
