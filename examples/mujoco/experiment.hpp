@@ -157,10 +157,15 @@ inline std::vector<PlannedPose> plan_path(const motion::Scenario& scenario, cons
 //! collapse to one point), and the torso matched, forwards only, to the nearest point at most `window` m
 //! of arc ahead of its last match (ties: the nearer in arc length). So a course that comes back on itself
 //! (up a slope and down again) is followed leg by leg: the far leg is out of the window until the torso
-//! gets to the turn. The progress is exact to within the spacing plus, at a turn-back, the window.
+//! gets near the turn. A torso that turns back short of the plan's turn by d is still followed onto the
+//! way back when 2 d < window (the way back's points level with it are 2 d of arc ahead); the default
+//! 0.2 m window takes a turn-back up to 10 cm short (open-loop runs lag their plan by a few cm at a turn:
+//! a 3 cm window lost them there for good). The progress is exact to within the spacing, and to within
+//! the window near a turn-back (within window / 2 + spacing of it the torso may be matched to the way
+//! back early).
 class CourseTracker {
  public:
-  explicit CourseTracker(const std::vector<PlannedPose>& planned, double spacing = 0.005, double window = 0.03)
+  explicit CourseTracker(const std::vector<PlannedPose>& planned, double spacing = 0.005, double window = 0.2)
       : window_(window) {
     double s = 0.0;
     for (std::size_t i = 0; i < planned.size(); ++i) {

@@ -129,9 +129,10 @@ TEST(MujocoModel, InclinedFloorNormal) {
 }
 
 // CourseTracker: random out-and-back courses (out L along a random heading, a stop, back a fraction of it),
-// the torso following the plan with +-2 mm noise or stopping short. Oracle: the course's arc length at the
-// torso's true place, known in closed form. Within 5 mm (the resampling) plus the noise everywhere, plus
-// the 3 cm window near the turn (there the legs out and back pass the same points).
+// the torso following the plan with +-2 mm noise, stopping short, or turning back up to 9 cm before the
+// plan's turn (an open-loop lag). Oracle: the torso's arc length along its own path, known in closed form,
+// which is the course's away from the turn. Within 5 mm (the resampling) plus the noise everywhere, plus
+// the 0.2 m window within 0.11 m of the turn (half the window, the spacing and the noise) (there the legs out and back pass the same points).
 TEST(CourseTracker, FollowsOutAndBackCourses) {
   std::mt19937_64 rng(arms::test::kSeed + 1707);
   std::uniform_real_distribution<double> length(0.2, 1.5), angle(-3.1, 3.1), back(0.0, 1.0), noise(-0.002, 0.002);
@@ -156,12 +157,19 @@ TEST(CourseTracker, FollowsOutAndBackCourses) {
     arms::mujoco::CourseTracker tracker(plan);
     const bool stop_short = trial % 4 == 3;
     const double end = stop_short ? total * back(rng) : total;
+    // A lagging torso (every other trial) turns back `lag` short of the plan's turn: it goes out to
+    // l - lag and back, and reaches the same places of the way back as the plan.
+    const double lag = trial % 2 == 1 ? std::min(0.09, 0.5 * l) * back(rng) : 0.0;
+    const auto torso = [&](double s) -> Eigen::Vector2d {  // s: the plan's arc length of the place
+      return (s <= l - lag ? s : s < l + lag ? l - lag : 2.0 * l - s) * dir;
+    };
     for (double s = 0.0; s <= end; s += 0.001) {
-      const Eigen::Vector2d p = place(s) + Eigen::Vector2d(noise(rng), noise(rng));
+      const Eigen::Vector2d p = torso(s) + Eigen::Vector2d(noise(rng), noise(rng));
       tracker.update(p.x(), p.y());
-      // The documented bound: the 5 mm spacing plus the noise, plus the 3 cm window near the turn.
-      const double tolerance = std::fabs(s - l) < 0.03 ? 0.0405 : 0.0085;
-      ASSERT_NEAR(tracker.progress(), s, tolerance) << "trial " << trial << " at s = " << s << " of " << total;
+      // The documented bound: the 5 mm spacing plus the noise, plus the window near the turn.
+      const double tolerance = std::fabs(s - l) < 0.11 ? 0.2105 : 0.0085;  // window / 2 + spacing + noise
+      ASSERT_NEAR(tracker.progress(), s, tolerance) << "trial " << trial << " at s = " << s << " of " << total
+                                                    << " (lag " << lag << ", l " << l << ")";
     }
     EXPECT_NEAR(tracker.length(), total, 1e-9);
   }
