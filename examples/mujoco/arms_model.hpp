@@ -10,7 +10,8 @@
 //! ## Body tree (frames = the link frames of robot/mass_properties.hpp)
 //! @code
 //!   world
-//!   +- floor (plane z = 0, friction an option)
+//!   +- floor (plane z = 0, friction an option; priority 1, so every contact with the ground has the
+//!      ground's friction: MuJoCo otherwise takes the larger of the two geoms' coefficients)
 //!   +- torso (free joint; torso frame Sigma_B)
 //!      +- passive_wheel_l / _r   hinge about y, sphere contact
 //!      +- arm1_thigh  theta11 (y)  +- arm1_shank theta12 (y)  +- arm1_fork theta13 (z) + spring13 (z)
@@ -175,7 +176,7 @@ inline constexpr const char* kVisual = " contype=\"0\" conaffinity=\"0\" group=\
     << "<worldbody>\n"
     << "<light pos=\"0 -1 3\" dir=\"0 0.3 -1\" directional=\"true\" diffuse=\"0.8 0.8 0.8\"/>\n"
     << "<geom name=\"floor\" type=\"plane\" size=\"10 10 0.1\" quat=\"" << detail::quat(o.floor_rotation)
-    << "\" material=\"grid\" contype=\"1\" conaffinity=\"3\" condim=\"3\" friction=\""
+    << "\" material=\"grid\" contype=\"1\" conaffinity=\"3\" condim=\"3\" priority=\"1\" friction=\""
     << num(o.friction) << " 0.005 0.0001\"/>\n"
     << "<body name=\"torso\" pos=\"0 0 " << num(start_height) << "\">\n"
     << "<freejoint name=\"torso\"/>\n"

@@ -74,9 +74,9 @@ struct StepLawn {
     char xml[1200];
     std::snprintf(xml, sizeof(xml),
                   "<geom name=\"step\" type=\"box\" pos=\"%.6f 0 %.6f\" size=\"%.6f %.6f %.6f\" rgba=\"0.55 0.5 0.45 1\" "
-                  "contype=\"1\" conaffinity=\"3\" condim=\"3\" friction=\"%.6g 0.005 0.0001\"/>\n"
+                  "contype=\"1\" conaffinity=\"3\" condim=\"3\" priority=\"1\" friction=\"%.6g 0.005 0.0001\"/>\n"
                   "<geom name=\"lawn\" type=\"box\" pos=\"%.6f 0 %.6f\" quat=\"%.9f 0 %.9f 0\" size=\"%.6f %.6f %.6f\" "
-                  "rgba=\"0.35 0.6 0.3 1\" contype=\"1\" conaffinity=\"3\" condim=\"3\" friction=\"%.6g 0.005 0.0001\"/>\n",
+                  "rgba=\"0.35 0.6 0.3 1\" contype=\"1\" conaffinity=\"3\" condim=\"3\" priority=\"1\" friction=\"%.6g 0.005 0.0001\"/>\n",
                   x_step + plateau_half, 0.5 * height, plateau_half, half_y, 0.5 * height, friction, lx, lz, qw, qy,
                   0.5 * lawn_length, half_y, thick, friction);
     return xml;

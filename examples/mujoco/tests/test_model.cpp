@@ -128,6 +128,35 @@ TEST(MujocoModel, InclinedFloorNormal) {
   }
 }
 
+// The ground's friction is the option's, whatever the other geom's: a box (MuJoCo's default friction 1)
+// (flat: it would tip over only beyond mu 5) pushed across the floor at v0 slides v0^2 / (2 mu g) before it stops. Oracle: Coulomb's law. Before
+// the floor had priority, MuJoCo took the larger of the two coefficients and every mu < 1 slid as 1.
+TEST(MujocoModel, GroundFrictionIsTheOption) {
+  const auto body = arms::robot::arms_whole_body<double>();
+  const auto masses = arms::robot::arms_mass_properties(body);
+  const double v0 = 1.0, g = 9.81;
+  for (const double mu : {0.3, 0.5, 0.8, 1.0, 1.2}) {
+    arms::mujoco::ModelOptions options;
+    options.friction = mu;
+    options.extra_worldbody =
+        "<body name=\"slider\" pos=\"5 0 0.02\"><freejoint name=\"slider\"/><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"0.002 0.002 0.002\"/>"
+        "<geom type=\"box\" size=\"0.1 0.1 0.02\" contype=\"1\" conaffinity=\"3\" condim=\"3\"/></body>\n";
+    arms::mujoco::World world;
+    std::string error;
+    ASSERT_TRUE(world.load(arms::mujoco::arms_mjcf(body, masses, options), error)) << error;
+    mjModel* m = world.model();
+    mjData* d = world.data();
+    const int slider = mj_name2id(m, mjOBJ_BODY, "slider");
+    const int qadr = m->jnt_qposadr[m->body_jntadr[slider]], vadr = m->jnt_dofadr[m->body_jntadr[slider]];
+    for (int i = 0; i < 2000; ++i) mj_step(m, d);  // settle on the floor (0.5 s)
+    const double x0 = d->qpos[qadr];
+    d->qvel[vadr] = v0;
+    for (int i = 0; i < 8000 && (i < 10 || std::fabs(d->qvel[vadr]) > 1e-4); ++i) mj_step(m, d);
+    const double slid = d->qpos[qadr] - x0, expected = v0 * v0 / (2.0 * mu * g);
+    EXPECT_NEAR(slid, expected, 0.05 * expected) << "mu " << mu;
+  }
+}
+
 // CourseTracker: random out-and-back courses (out L along a random heading, a stop, back a fraction of it),
 // the torso following the plan with +-2 mm noise, stopping short, or turning back up to 9 cm before the
 // plan's turn (an open-loop lag). Oracle: the torso's arc length along its own path, known in closed form,
