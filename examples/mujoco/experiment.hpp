@@ -79,6 +79,11 @@ struct Experiment {
   std::string object_body;           ///< the object's body name
   //! Called every trajectory period before the update (t in s): e.g. a weld switched on.
   std::function<void(World&, double)> hook;
+  //! Feedback from simulated sensors onto the sampled command (t in s, run time), called every trajectory
+  //! period after the scenario is sampled and before the controller's update: e.g. exp4's wheel angle
+  //! corrected by its slip, estimated from a pose estimate. The controller's trajectory modification keeps
+  //! the corrected reference within the joints' limits, as for any command.
+  std::function<void(World&, double, robot::RobotCommand<double>&)> feedback;
   //! The object's distance to the arms that hold it is within reach (m): the carried criterion.
   double reach_tolerance = 0.15;
   std::function<double(World&)> holder_distance;  ///< distance from the object to its holder(s), m
@@ -347,7 +352,8 @@ class Runner {
         render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
         next_frame += frame_every_s;
       }
-      const robot::RobotCommand<double> command = adjust(sampler.sample(t_start + t).command);
+      robot::RobotCommand<double> command = adjust(sampler.sample(t_start + t).command);
+      if (e_.feedback) e_.feedback(world_, t, command);
       const auto c0 = std::chrono::steady_clock::now();
       const robot::ReferenceFrame<double>& ref = controller.update(command);
       std::int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - c0).count();

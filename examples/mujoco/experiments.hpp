@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -177,6 +178,77 @@ inline bool build_exp6(const RunOptions& o, Experiment& e, std::string& error) {
 }
 
 namespace detail {
+//! exp4's slip compensation: the distance the wheel drives closed on a pose estimate of the torso.
+//!
+//! On this straight, unsteered course the plan moves the torso as the wheel rolls: x_plan - x0 =
+//! r (theta_plan - theta_plan0) (x along the course, theta the wheel's angle command, r its radius). A wheel
+//! that tracks its command and has slipped by s in all (the walk's feet and wheel, the braking) leaves the torso
+//! at x = x_plan + D - s when D / r is added to the command. D integrates the torso's error against the plan,
+//! dD/dt = g(t) (x_plan - x_est) / tau = g(t) (s - D) / tau: first order, so D converges to s with time constant
+//! tau whatever slipped before, the torso to its plan, and a slip that stops leaves D constant. It is closed on
+//! the pose, not on the wheel's encoder (the encoder sees none of the slip). The gain g is a smoothstep from 0
+//! to 1 over the drive's speed-up; D is frozen when the feet are set down (then the wheel must hold still).
+//!
+//! The friction cone bounds it. Driving down with the feet lifted, only the active wheel grips along the slope
+//! (the passive wheels roll freely): it holds m g sin(theta) on its share of the normal load, about 47 % at
+//! 10 deg, so at friction 0.5 it uses 76 % of its cone at constant speed, and the wheel's torque ripple (its
+//! PSMC on the quantized encoder, +-0.3 Nm, +-5 N at the rim) takes that to 95 %. A correction that asks the
+//! wheel to brake harder while it slides makes it slide more (unbounded, the torso ran 11 cm down the slope).
+//! So dD/dt is bounded by `max_speed` (1 cm/s) and its change by `max_acceleration` (0.05 m/s^2: 0.6 N at the
+//! rim, 2 % of the wheel's cone at friction 0.5): the correction never adds a braking force of any size, and
+//! takes up to 1.5 cm per 1.5 s (the walk loses 1.75 cm at friction 0.5; the drive is 5 s, the hold after it
+//! 1 s).
+//!
+//! The pose estimate stands for the robot's localization on the slope (visual or LiDAR odometry, or an external
+//! tracker): the torso's position along the course at `rate_hz` with Gaussian noise of `sigma` m (--seed; seed
+//! 0: none), held between samples; the integration runs every trajectory period (in steps at the estimate's
+//! rate, a 3 mrad step of the wheel's reference kicked its PSMC to half its torque).
+struct SlipCompensation {
+  double fade_start = 0.0, fade_time = 1.0, freeze = 1e9;  ///< run time, s
+  double wheel_radius = 0.06;                               ///< m
+  double tau = 0.5;                                         ///< the integrator's time constant, s
+  double rate_hz = 100.0;                                   ///< the pose estimate's rate, Hz
+  double sigma = 0.002;                                     ///< the pose estimate's noise, m (1 sigma)
+  double max_speed = 0.01;                                  ///< the correction's speed bound, m/s
+  double max_acceleration = 0.05;                           ///< the correction's acceleration bound, m/s^2
+  Eigen::Matrix3d rotation_t = Eigen::Matrix3d::Identity();  ///< ground frame -> course frame
+  std::mt19937_64 rng;
+  std::normal_distribution<double> noise{0.0, 1.0};
+  bool noisy = false, started = false;
+  double x0 = 0.0, theta0 = 0.0, measured = 0.0, next_sample = 0.0, last_t = 0.0;
+  double correction = 0.0, speed = 0.0;  ///< D, m, and its rate, m/s
+
+  void seed(std::uint64_t s) {
+    noisy = s != 0;
+    rng.seed(s);
+  }
+  void apply(World& w, double t, robot::RobotCommand<double>& c) {
+    if (!started) {
+      x0 = (rotation_t * w.torso_position()).x();
+      theta0 = c.wheel_angle;
+      measured = x0;
+      last_t = t;
+      started = true;
+    }
+    if (t >= next_sample) {  // a new pose estimate, held until the next
+      next_sample += 1.0 / rate_hz;
+      measured = (rotation_t * w.torso_position()).x() + (noisy ? sigma * noise(rng) : 0.0);
+    }
+    const double dt = t - last_t;
+    double target = 0.0;  // the correction's speed the error asks for, m/s
+    if (t >= fade_start && t < freeze) {
+      const double u = std::clamp((t - fade_start) / fade_time, 0.0, 1.0);
+      const double planned = x0 + wheel_radius * (c.wheel_angle - theta0);
+      target = u * u * (3.0 - 2.0 * u) * std::clamp((planned - measured) / tau, -max_speed, max_speed);
+    }
+    speed += std::clamp(target - speed, -max_acceleration * dt, max_acceleration * dt);
+    if (t >= freeze) speed = 0.0;
+    correction += speed * dt;
+    last_t = t;
+    c.wheel_angle += correction / wheel_radius;
+  }
+};
+
 //! Fails (error set) when `scenario` is not statically stable with motion::kRequiredStabilityMargin,
 //! gravity along `gravity` (torso frame, stability.hpp's "On an incline").
 inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vector3d& gravity, const char* name,
@@ -203,6 +275,11 @@ inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vec
 //! through the support polygon on the incline). Not modelled: the transitions from level ground onto the
 //! slope and off it at the top (edges the planar model does not have). Passing adds: the torso reaches 85 % of the
 //! climb (the top) and ends within 15 % of it from the start (the bottom).
+//!
+//! The drive down is closed on a pose estimate (detail::SlipCompensation): open loop, the torso ends short
+//! of its start by what the wheel and the feet slipped on the way up and down (2.8 cm at friction 0.5, 10 deg,
+//! against the 2 cm the net distance allows), because only the active wheel and the feet grip along the slope:
+//! the passive wheels roll freely and carry about half the weight.
 inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp4";
   const double slope_deg = std::isnan(o.slope_deg) ? 10.0 : o.slope_deg;
@@ -219,6 +296,9 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   motion::DriveParameters down;
   down.v = -0.15;
   down.cruise_time = std::max(0.0, climb / -down.v - down.ramp_time);  // each smoothstep ramp covers v ramp_time / 2
+  // The steering does not change on this straight course: the steer-out is a 1 s hold on the wheel with the feet
+  // still lifted, in which the slip compensation takes up the braking's slip (4 of its time constants).
+  down.steer_time = 1.0;
   const motion::Generated g = motion::sequence({walked, motion::drive(down)}, 0.0);
   if (!g.ok()) {
     error = "exp4 scenario: " + g.message;
@@ -234,6 +314,17 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   e.terrain = buf;
   e.reach_x = 0.85 * climb;
   e.end_x_max = 0.15 * climb;
+  // The slip compensation acts while the wheel drives down: faded in over the speed-up, frozen when the feet are
+  // set down (run time: the lead-in, the walk, the feet lifted, the steer-in).
+  const double t_drive = e.lead_in + (walked.scenario.end_time() - walked.scenario.start_time());
+  auto slip = std::make_shared<detail::SlipCompensation>();
+  slip->fade_start = t_drive + down.lift_time + down.steer_time;
+  slip->fade_time = down.ramp_time;
+  slip->freeze = slip->fade_start + 2.0 * down.ramp_time + down.cruise_time + down.steer_time;
+  slip->wheel_radius = robot::arms_arm1<double>().wheel_radius;
+  slip->rotation_t = e.model.floor_rotation.transpose();
+  slip->seed(o.seed);
+  e.feedback = [slip](World& w, double t, robot::RobotCommand<double>& c) { slip->apply(w, t, c); };
   return true;
 }
 
