@@ -5,7 +5,8 @@
 Usage: /usr/bin/python3 sweep.py ARMS_SIM WORK_DIR EXPERIMENT [EXPERIMENT ...]
 Each run varies one option from the defaults (mass scale, friction, payload, seed), plus the corners
 of mass scale x friction, plus the terrain experiments' own options (TERRAIN_CASES: their ranges' ends
-and middle, and the steepest terrain at the low friction and the high mass). Rendering off.
+and middle, and the steepest terrain at the low friction and the high mass; exp4's at 0.75, the lowest
+friction its 15 deg incline holds, docs/simulation.md "Sweep"). Rendering off.
 """
 import itertools
 import json
@@ -25,7 +26,7 @@ def run(sim, work, experiment, args):
 
 TERRAIN_CASES = {
     "exp4": [["--slope-deg", v] for v in ("0", "5", "15")] +
-            [["--slope-deg", "15", "--friction", "0.5"], ["--slope-deg", "15", "--mass-scale", "1.2", "--friction", "0.5"]],
+            [["--slope-deg", "15", "--friction", "0.75"], ["--slope-deg", "15", "--mass-scale", "1.2", "--friction", "0.75"]],
     "exp7": [["--step-mm", v] for v in ("40", "50", "60", "70")] + [["--slope-deg", v] for v in ("6", "10")] +
             [["--step-mm", "80", "--slope-deg", "10", "--friction", "0.5"],
              ["--step-mm", "80", "--slope-deg", "10", "--mass-scale", "1.2", "--friction", "0.5"]],

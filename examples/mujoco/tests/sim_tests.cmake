@@ -31,5 +31,8 @@ else()
   arms_sim_test(exp3 run --experiment exp3)
   arms_sim_test(exp6 run --experiment exp6)
   arms_sim_test(exp4 run --experiment exp4)
+  # The ground's friction at the range's low end with the lightest robot: open loop, the wheel and the feet
+  # slipped 3.7 cm on the 10 deg incline (2 cm allowed); closed on the pose estimate, 2 mm. About 4 s.
+  arms_sim_test(exp4_low_friction run --experiment exp4 --friction 0.5 --mass-scale 0.8)
   arms_sim_test(exp7 run --experiment exp7)  # the whole 88 s course: about 11 s on an idle 2-core machine
 endif()
