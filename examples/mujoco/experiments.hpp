@@ -187,7 +187,8 @@ namespace detail {
 //! dD/dt = g(t) (x_plan - x_est) / tau = g(t) (s - D) / tau: first order, so D converges to s with time constant
 //! tau whatever slipped before, the torso to its plan, and a slip that stops leaves D constant. It is closed on
 //! the pose, not on the wheel's encoder (the encoder sees none of the slip). The gain g is a smoothstep from 0
-//! to 1 over the drive's speed-up; D is frozen when the feet are set down (then the wheel must hold still).
+//! to 1 over the drive's speed-up; D stops when the feet are set down (then the wheel must hold still): its speed
+//! goes to 0 at the acceleration bound, a step in it would kick the wheel's PSMC.
 //!
 //! The friction cone bounds it. Driving down with the feet lifted, only the active wheel grips along the slope
 //! (the passive wheels roll freely): it holds m g sin(theta) on its share of the normal load, about 47 % at
@@ -241,8 +242,7 @@ struct SlipCompensation {
       const double planned = x0 + wheel_radius * (c.wheel_angle - theta0);
       target = u * u * (3.0 - 2.0 * u) * std::clamp((planned - measured) / tau, -max_speed, max_speed);
     }
-    speed += std::clamp(target - speed, -max_acceleration * dt, max_acceleration * dt);
-    if (t >= freeze) speed = 0.0;
+    speed += std::clamp(target - speed, -max_acceleration * dt, max_acceleration * dt);  // after `freeze` to 0
     correction += speed * dt;
     last_t = t;
     c.wheel_angle += correction / wheel_radius;
