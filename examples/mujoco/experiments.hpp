@@ -25,6 +25,81 @@ namespace arms::mujoco {
 
 inline constexpr std::array<std::string_view, 6> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4", "exp7"}};
 
+namespace detail {
+//! The slip compensation of exp4 and exp3: the distance the wheel drives closed on a pose estimate of the torso.
+//!
+//! On a straight, unsteered course the plan moves the torso as the wheel rolls: x_plan - x0 =
+//! r (theta_plan - theta_plan0) (x along the course, theta the wheel's angle command, r its radius). A wheel
+//! that tracks its command and has slipped by s in all (exp4: the walk's feet and wheel, the braking; exp3: the
+//! wheel while the held box is dragged off its block) leaves the torso
+//! at x = x_plan + D - s when D / r is added to the command. D integrates the torso's error against the plan,
+//! dD/dt = g(t) (x_plan - x_est) / tau = g(t) (s - D) / tau: first order, so D converges to s with time constant
+//! tau whatever slipped before, the torso to its plan, and a slip that stops leaves D constant. It is closed on
+//! the pose, not on the wheel's encoder (the encoder sees none of the slip). The gain g is a smoothstep from 0
+//! to 1 over the drive's speed-up; D stops when the feet are set down (then the wheel must hold still): its speed
+//! goes to 0 at the acceleration bound, a step in it would kick the wheel's PSMC.
+//!
+//! The friction cone bounds it. Driving down with the feet lifted, only the active wheel grips along the slope
+//! (the passive wheels roll freely): it holds m g sin(theta) on its share of the normal load, about 47 % at
+//! 10 deg, so at friction 0.5 it uses 76 % of its cone at constant speed, and the wheel's torque ripple (its
+//! PSMC on the quantized encoder, +-0.3 Nm, +-5 N at the rim) takes that to 95 %. A correction that asks the
+//! wheel to brake harder while it slides makes it slide more (unbounded, the torso ran 11 cm down the slope).
+//! So dD/dt is bounded by `max_speed` and its change by `max_acceleration`: on exp4's incline 1 cm/s and
+//! 0.05 m/s^2 (0.6 N at the rim, 2 % of the wheel's cone at friction 0.5), so the correction never adds a
+//! braking force of any size and takes up 1.5 cm per 1.5 s (the walk loses 1.75 cm at friction 0.5; the drive
+//! is 5 s, the hold after it 1 s); on exp3's flat ground, where holding costs the wheel nothing and its cone
+//! at friction 0.5 allows about 2 m/s^2, half the drive's speed and 0.15 m/s^2.
+//!
+//! The pose estimate stands for the robot's localization on the slope (visual or LiDAR odometry, or an external
+//! tracker): the torso's position along the course at `rate_hz` with Gaussian noise of `sigma` m (--seed; seed
+//! 0: none), held between samples; the integration runs every trajectory period (in steps at the estimate's
+//! rate, a 3 mrad step of the wheel's reference kicked its PSMC to half its torque).
+struct SlipCompensation {
+  double fade_start = 0.0, fade_time = 1.0, freeze = 1e9;  ///< run time, s
+  double wheel_radius = 0.06;                               ///< m
+  double tau = 0.5;                                         ///< the integrator's time constant, s
+  double rate_hz = 100.0;                                   ///< the pose estimate's rate, Hz
+  double sigma = 0.002;                                     ///< the pose estimate's noise, m (1 sigma)
+  double max_speed = 0.01;                                  ///< the correction's speed bound, m/s
+  double max_acceleration = 0.05;                           ///< the correction's acceleration bound, m/s^2
+  Eigen::Matrix3d rotation_t = Eigen::Matrix3d::Identity();  ///< ground frame -> course frame
+  std::mt19937_64 rng;
+  std::normal_distribution<double> noise{0.0, 1.0};
+  bool noisy = false, started = false;
+  double x0 = 0.0, theta0 = 0.0, measured = 0.0, next_sample = 0.0, last_t = 0.0;
+  double correction = 0.0, speed = 0.0;  ///< D, m, and its rate, m/s
+
+  void seed(std::uint64_t s) {
+    noisy = s != 0;
+    rng.seed(s);
+  }
+  void apply(World& w, double t, robot::RobotCommand<double>& c) {
+    if (!started) {
+      x0 = (rotation_t * w.torso_position()).x();
+      theta0 = c.wheel_angle;
+      measured = x0;
+      last_t = t;
+      started = true;
+    }
+    if (t >= next_sample) {  // a new pose estimate, held until the next
+      next_sample += 1.0 / rate_hz;
+      measured = (rotation_t * w.torso_position()).x() + (noisy ? sigma * noise(rng) : 0.0);
+    }
+    const double dt = t - last_t;
+    double target = 0.0;  // the correction's speed the error asks for, m/s
+    if (t >= fade_start && t < freeze) {
+      const double u = std::clamp((t - fade_start) / fade_time, 0.0, 1.0);
+      const double planned = x0 + wheel_radius * (c.wheel_angle - theta0);
+      target = u * u * (3.0 - 2.0 * u) * std::clamp((planned - measured) / tau, -max_speed, max_speed);
+    }
+    speed += std::clamp(target - speed, -max_acceleration * dt, max_acceleration * dt);  // after `freeze` to 0
+    correction += speed * dt;
+    last_t = t;
+    c.wheel_angle += correction / wheel_radius;
+  }
+};
+}  // namespace detail
+
 //! stand: stand up on Arms 1-3 from the resting pose, hold 2 s, stand down.
 inline bool build_stand(const RunOptions&, Experiment& e, std::string& error) {
   e.name = "stand";
@@ -74,6 +149,12 @@ inline bool build_exp2(const RunOptions&, Experiment& e, std::string& error) {
 //!    payload drove 35-96 % short). Grasping below the centre loads the wheel instead;
 //!  * two point contacts leave the box free to swing about the line between them; the feet's pads get a
 //!    torsional friction of 2 cm (a contact patch, MuJoCo's condim 4) instead of a point's 5 mm.
+//!  * the squeezed box is dragged off its block (the box's friction on it 0.8): at the ground's friction 0.5
+//!    with a 1 kg payload the wheel slipped at its friction cone for the first 1.7 s of the drive (the feet
+//!    press the box onto the block, 24-42 N, so the drag is 19-32 N against the wheel's 22-25 N) and the
+//!    robot drove 23-36 % short. The drive is closed on a pose estimate (detail::SlipCompensation, as
+//!    exp4's) with the correction's speed up to half the drive's and 0.15 m/s^2: it makes the loss up once
+//!    the box is off the block (0.671-0.675 m of 0.675 m at friction 0.5-1.2 with the 1 kg payload).
 //! Carried: from the closed grasp to the release, the object's centre above 2 cm and within 0.15 m of
 //! the feet's midpoint.
 inline bool build_exp3(const RunOptions& o, Experiment& e, std::string& error) {
@@ -111,6 +192,15 @@ inline bool build_exp3(const RunOptions& o, Experiment& e, std::string& error) {
   e.object_body = "object";
   e.pickup_time = 1.0 + p.reach_time + p.grasp_time;  // lead-in + lift + close
   e.release_time = e.pickup_time + 2.0 * p.steer_time + 2.0 * p.ramp_time + p.cruise_time;
+  auto slip = std::make_shared<detail::SlipCompensation>();
+  slip->fade_start = e.pickup_time + p.steer_time;
+  slip->fade_time = p.ramp_time;
+  slip->freeze = e.release_time - p.steer_time;
+  slip->max_speed = 0.5 * p.v;
+  slip->max_acceleration = 0.15;
+  slip->wheel_radius = robot::arms_arm1<double>().wheel_radius;
+  slip->seed(o.seed);
+  e.feedback = [slip](World& w, double t, robot::RobotCommand<double>& c) { slip->apply(w, t, c); };
   e.holder_distance = [](World& w) { return (w.body_position("object") - 0.5 * (w.site(1) + w.site(2))).norm(); };
   return true;
 }
@@ -178,77 +268,6 @@ inline bool build_exp6(const RunOptions& o, Experiment& e, std::string& error) {
 }
 
 namespace detail {
-//! exp4's slip compensation: the distance the wheel drives closed on a pose estimate of the torso.
-//!
-//! On this straight, unsteered course the plan moves the torso as the wheel rolls: x_plan - x0 =
-//! r (theta_plan - theta_plan0) (x along the course, theta the wheel's angle command, r its radius). A wheel
-//! that tracks its command and has slipped by s in all (the walk's feet and wheel, the braking) leaves the torso
-//! at x = x_plan + D - s when D / r is added to the command. D integrates the torso's error against the plan,
-//! dD/dt = g(t) (x_plan - x_est) / tau = g(t) (s - D) / tau: first order, so D converges to s with time constant
-//! tau whatever slipped before, the torso to its plan, and a slip that stops leaves D constant. It is closed on
-//! the pose, not on the wheel's encoder (the encoder sees none of the slip). The gain g is a smoothstep from 0
-//! to 1 over the drive's speed-up; D stops when the feet are set down (then the wheel must hold still): its speed
-//! goes to 0 at the acceleration bound, a step in it would kick the wheel's PSMC.
-//!
-//! The friction cone bounds it. Driving down with the feet lifted, only the active wheel grips along the slope
-//! (the passive wheels roll freely): it holds m g sin(theta) on its share of the normal load, about 47 % at
-//! 10 deg, so at friction 0.5 it uses 76 % of its cone at constant speed, and the wheel's torque ripple (its
-//! PSMC on the quantized encoder, +-0.3 Nm, +-5 N at the rim) takes that to 95 %. A correction that asks the
-//! wheel to brake harder while it slides makes it slide more (unbounded, the torso ran 11 cm down the slope).
-//! So dD/dt is bounded by `max_speed` (1 cm/s) and its change by `max_acceleration` (0.05 m/s^2: 0.6 N at the
-//! rim, 2 % of the wheel's cone at friction 0.5): the correction never adds a braking force of any size, and
-//! takes up to 1.5 cm per 1.5 s (the walk loses 1.75 cm at friction 0.5; the drive is 5 s, the hold after it
-//! 1 s).
-//!
-//! The pose estimate stands for the robot's localization on the slope (visual or LiDAR odometry, or an external
-//! tracker): the torso's position along the course at `rate_hz` with Gaussian noise of `sigma` m (--seed; seed
-//! 0: none), held between samples; the integration runs every trajectory period (in steps at the estimate's
-//! rate, a 3 mrad step of the wheel's reference kicked its PSMC to half its torque).
-struct SlipCompensation {
-  double fade_start = 0.0, fade_time = 1.0, freeze = 1e9;  ///< run time, s
-  double wheel_radius = 0.06;                               ///< m
-  double tau = 0.5;                                         ///< the integrator's time constant, s
-  double rate_hz = 100.0;                                   ///< the pose estimate's rate, Hz
-  double sigma = 0.002;                                     ///< the pose estimate's noise, m (1 sigma)
-  double max_speed = 0.01;                                  ///< the correction's speed bound, m/s
-  double max_acceleration = 0.05;                           ///< the correction's acceleration bound, m/s^2
-  Eigen::Matrix3d rotation_t = Eigen::Matrix3d::Identity();  ///< ground frame -> course frame
-  std::mt19937_64 rng;
-  std::normal_distribution<double> noise{0.0, 1.0};
-  bool noisy = false, started = false;
-  double x0 = 0.0, theta0 = 0.0, measured = 0.0, next_sample = 0.0, last_t = 0.0;
-  double correction = 0.0, speed = 0.0;  ///< D, m, and its rate, m/s
-
-  void seed(std::uint64_t s) {
-    noisy = s != 0;
-    rng.seed(s);
-  }
-  void apply(World& w, double t, robot::RobotCommand<double>& c) {
-    if (!started) {
-      x0 = (rotation_t * w.torso_position()).x();
-      theta0 = c.wheel_angle;
-      measured = x0;
-      last_t = t;
-      started = true;
-    }
-    if (t >= next_sample) {  // a new pose estimate, held until the next
-      next_sample += 1.0 / rate_hz;
-      measured = (rotation_t * w.torso_position()).x() + (noisy ? sigma * noise(rng) : 0.0);
-    }
-    const double dt = t - last_t;
-    double target = 0.0;  // the correction's speed the error asks for, m/s
-    if (t >= fade_start && t < freeze) {
-      const double u = std::clamp((t - fade_start) / fade_time, 0.0, 1.0);
-      const double planned = x0 + wheel_radius * (c.wheel_angle - theta0);
-      target = u * u * (3.0 - 2.0 * u) * std::clamp((planned - measured) / tau, -max_speed, max_speed);
-    }
-    speed += std::clamp(target - speed, -max_acceleration * dt, max_acceleration * dt);  // after `freeze` to 0
-    correction += speed * dt;
-    last_t = t;
-    c.wheel_angle += correction / wheel_radius;
-  }
-};
-
 //! Fails (error set) when `scenario` is not statically stable with motion::kRequiredStabilityMargin,
 //! gravity along `gravity` (torso frame, stability.hpp's "On an incline").
 inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vector3d& gravity, const char* name,
