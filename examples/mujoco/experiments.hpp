@@ -283,6 +283,34 @@ inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vec
   error = buf;
   return false;
 }
+
+//! The ground friction a drive down an incline needs, by the friction cone of the active wheel: with the feet
+//! lifted it is the only contact that grips along the slope (the passive wheels roll freely). Sampled at scenario
+//! time t (on the drive, feet lifted): the centre of mass of the commanded posture (motion::StabilityChecker),
+//! the weight's line through it on the ground plane (gravity turned by the slope theta towards the passive
+//! wheels), and the wheel's share of the normal load on the tricycle of the wheel's contact and the passive axle:
+//! share = (x_weight - x_axle) / (x_wheel - x_axle). The wheel must hold m g sin(theta) plus m a_max braking on
+//! share m g cos(theta): mu >= (sin(theta) + a_max / g) / (share cos(theta)). (The zero-moment point's shift by the
+//! braking, h a / g, about 6 mm, is left out; the share it moves is 1 %.) Also returns the share. NaN when the
+//! weight's line is not between the axle and the wheel.
+inline double drive_friction_needed(const motion::Scenario& scenario, double t, double theta, double a_max,
+                                    double* share_out = nullptr) {
+  const motion::RobotModel model;
+  const robot::MassProperties masses = robot::arms_mass_properties(model.body);
+  motion::StabilityOptions so;
+  so.gravity = Eigen::Vector3d(-std::sin(theta), 0.0, -std::cos(theta));
+  motion::StabilityChecker checker(model, masses, so);
+  motion::Samplerd sampler(scenario);
+  const robot::RobotCommand<double> c = sampler.sample(t).command;
+  const motion::StabilitySample sample = checker.evaluate(c, t);
+  const double h = model.body.arm1.wheel_radius - c.arm1.position.z();
+  const Eigen::Vector2d weight = motion::weight_line_on_ground(sample.com, h, so.gravity);
+  const double axle = masses.passive.axle_x, wheel = c.arm1.position.x();
+  const double share = (weight.x() - axle) / (wheel - axle);
+  if (share_out != nullptr) *share_out = share;
+  if (!(share > 0.0 && share < 1.0)) return std::numeric_limits<double>::quiet_NaN();
+  return (std::sin(theta) + a_max / 9.81) / (share * std::cos(theta));
+}
 }  // namespace detail
 
 //! exp4 (the paper's Exp. 4): up a slope by wheeled-legged walking (5 cycles), down it again by wheeled
@@ -324,12 +352,32 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
     return false;
   }
   if (!detail::require_stability(g.scenario, Eigen::Vector3d(-std::sin(th), 0.0, -std::cos(th)), "exp4", error)) return false;
+  // The friction cone of the drive down (detail::drive_friction_needed), sampled mid-cruise; the smoothstep ramps'
+  // peak acceleration is 1.5 |v| / ramp_time. Refused below kFrictionMargin times it: at 1.05-1.07 times (11 deg at
+  // friction 0.5 with masses x0.8, 15 deg at 0.7) the wheel slid 2-6 cm, its torque rippling by +-0.3 Nm (its PSMC
+  // on the quantized encoder) on the 1.2-1.6 Nm it holds.
+  constexpr double kFrictionMargin = 1.1;
+  const double t_walk = walked.scenario.end_time() - walked.scenario.start_time();
+  const double t_cruise = g.scenario.start_time() + t_walk + down.lift_time + down.steer_time + down.ramp_time + 0.5 * down.cruise_time;
+  double share = 0.0;
+  const double mu_needed = detail::drive_friction_needed(g.scenario, t_cruise, th, 1.5 * std::fabs(down.v) / down.ramp_time, &share);
+  if (!(o.friction >= kFrictionMargin * mu_needed)) {
+    char buf[320];
+    std::snprintf(buf, sizeof(buf),
+                  "exp4 scenario: the ground's friction %g cannot hold the robot driving down %g deg: the active wheel, "
+                  "the only contact gripping along the slope with the feet lifted, carries %.0f %% of the load and needs "
+                  "friction %.2f (%.2f with the margin %.1f)",
+                  o.friction, slope_deg, 100.0 * share, mu_needed, kFrictionMargin * mu_needed, kFrictionMargin);
+    error = buf;
+    return false;
+  }
   e.scenario = g.scenario;
   e.stance = up.stance;
   e.planned_min_height = up.stance.height;
   e.model.floor_rotation = Eigen::AngleAxisd(-th, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  char buf[160];
-  std::snprintf(buf, sizeof(buf), "slope %g deg (an incline rising along x, %.3f m climbed on it)", slope_deg, climb);
+  char buf[200];
+  std::snprintf(buf, sizeof(buf), "slope %g deg (an incline rising along x, %.3f m climbed on it; the drive down needs friction %.2f)",
+                slope_deg, climb, mu_needed);
   e.terrain = buf;
   e.reach_x = 0.85 * climb;
   e.end_x_max = 0.15 * climb;

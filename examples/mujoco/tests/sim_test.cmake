@@ -4,6 +4,7 @@
 #                 arms.xml, and summary.json says "passed": true.
 #  CASE=bad:      ARGS are bad options: exit 2 and a message naming the problem.
 #  CASE=keys:     as run, without asserting "passed" (the contract of the files only).
+#  CASE=refused:  the scenario is refused (exit 1) with a message on stderr matching -DMATCH=<regex>.
 set(KEYS experiment sim_time_s real_time_factor passed fell planned_distance_m distance_m
     planned_heading_change_deg heading_change_deg max_tilt_deg min_torso_height_m object_carried
     object_min_height_m rms_tracking_error_rad max_tracking_error_rad torque_saturation_fraction
@@ -16,6 +17,17 @@ if(CASE STREQUAL "bad")
   endif()
   if(NOT err MATCHES "arms_sim: ")
     message(FATAL_ERROR "no message on stderr for '${ARGS}': ${err}")
+  endif()
+  return()
+endif()
+if(CASE STREQUAL "refused")
+  execute_process(COMMAND ${SIM} ${ARGS} --output-dir ${WORK_DIR} --no-render
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc STREQUAL "1")
+    message(FATAL_ERROR "expected exit 1 (refused) for '${ARGS}', got ${rc}\n${out}\n${err}")
+  endif()
+  if(NOT err MATCHES "${MATCH}")
+    message(FATAL_ERROR "the message does not match '${MATCH}': ${err}")
   endif()
   return()
 endif()

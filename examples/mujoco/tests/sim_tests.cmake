@@ -8,7 +8,7 @@ set(_sim_work ${CMAKE_CURRENT_BINARY_DIR}/sim_test_runs)
 function(arms_sim_test name case)
   add_test(NAME mujoco.sim.${name}
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:arms_sim> -DCASE=${case} -DWORK_DIR=${_sim_work}/${name}
-                   "-DARGS=${ARGN}" -P ${_sim_script})
+                   "-DARGS=${ARGN}" "-DMATCH=${ARMS_SIM_TEST_MATCH}" -P ${_sim_script})
   set_tests_properties(mujoco.sim.${name} PROPERTIES TIMEOUT 300)
 endfunction()
 arms_sim_test(bad_option bad --experiment stand --output-dir ${_sim_work}/bad --bogus)
@@ -22,6 +22,11 @@ arms_sim_test(slope_elsewhere bad --experiment exp2 --output-dir ${_sim_work}/ba
 arms_sim_test(bad_step bad --experiment exp7 --output-dir ${_sim_work}/bad --step-mm 90)
 arms_sim_test(bad_lawn bad --experiment exp7 --output-dir ${_sim_work}/bad --slope-deg 12)
 arms_sim_test(step_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad --step-mm 60)
+# A slope the ground's friction cannot hold the robot on (the drive down needs 0.68 at 15 deg, 0.75 with the
+# margin): refused, exit 1, as an unstable scenario is. At friction 0.5 the robot slid 7 m down and fell.
+set(ARMS_SIM_TEST_MATCH "friction 0.5 cannot hold the robot driving down 15 deg.*needs friction 0.68")
+arms_sim_test(exp4_slope_too_slippery refused --experiment exp4 --slope-deg 15 --friction 0.5)
+unset(ARMS_SIM_TEST_MATCH)
 if(ARMS_SANITIZE)
   arms_sim_test(stand_short keys --experiment stand --duration 2)
 else()
