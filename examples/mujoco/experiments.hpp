@@ -323,10 +323,11 @@ inline double drive_friction_needed(const motion::Scenario& scenario, double t, 
 //! slope and off it at the top (edges the planar model does not have). Passing adds: the torso reaches 85 % of the
 //! climb (the top) and ends within 15 % of it from the start (the bottom).
 //!
-//! The drive down is closed on a pose estimate (detail::SlipCompensation): open loop, the torso ends short
-//! of its start by what the wheel and the feet slipped on the way up and down (2.8 cm at friction 0.5, 10 deg,
-//! against the 2 cm the net distance allows), because only the active wheel and the feet grip along the slope:
-//! the passive wheels roll freely and carry about half the weight.
+//! The drive down is closed on a pose estimate (detail::SlipCompensation): open loop, the torso ends down the
+//! slope of its start by what the wheel and the feet slipped on the way up and down (2.8 cm at friction 0.5,
+//! 10 deg, against the 2 cm the net distance allows), because only the active wheel and the feet grip along
+//! the slope: the passive wheels roll freely and carry about half the weight. An incline whose drive down the
+//! ground's friction cannot hold (detail::drive_friction_needed, with a margin) is refused.
 inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp4";
   const double slope_deg = std::isnan(o.slope_deg) ? 10.0 : o.slope_deg;
@@ -353,9 +354,9 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   }
   if (!detail::require_stability(g.scenario, Eigen::Vector3d(-std::sin(th), 0.0, -std::cos(th)), "exp4", error)) return false;
   // The friction cone of the drive down (detail::drive_friction_needed), sampled mid-cruise; the smoothstep ramps'
-  // peak acceleration is 1.5 |v| / ramp_time. Refused below kFrictionMargin times it: at 1.05-1.07 times (11 deg at
-  // friction 0.5 with masses x0.8, 15 deg at 0.7) the wheel slid 2-6 cm, its torque rippling by +-0.3 Nm (its PSMC
-  // on the quantized encoder) on the 1.2-1.6 Nm it holds.
+  // peak acceleration is 1.5 |v| / ramp_time. Refused below kFrictionMargin times it: at 1.03-1.06 times (15 deg at
+  // friction 0.7, 11 deg at 0.5 with masses x0.8) the wheel slid 2-6 cm, its torque rippling by +-0.3 Nm (its PSMC
+  // on the quantized encoder) on the 1.1 Nm it holds at 10 deg.
   constexpr double kFrictionMargin = 1.1;
   const double t_walk = walked.scenario.end_time() - walked.scenario.start_time();
   const double t_cruise = g.scenario.start_time() + t_walk + down.lift_time + down.steer_time + down.ramp_time + 0.5 * down.cruise_time;
