@@ -52,7 +52,9 @@ namespace detail {
 //!
 //! The pose estimate stands for the robot's localization on the slope (visual or LiDAR odometry, or an external
 //! tracker): the torso's position along the course at `rate_hz` with Gaussian noise of `sigma` m (--seed; seed
-//! 0: none), held between samples; the integration runs every trajectory period (in steps at the estimate's
+//! 0: none), held between samples with the plan's position at the same instant (against the plan now, the
+//! estimate's age, up to 10 ms at the drive's 0.15 m/s, biased the correction by 0.75 mm on average); the
+//! integration runs every trajectory period (in steps at the estimate's
 //! rate, a 3 mrad step of the wheel's reference kicked its PSMC to half its torque).
 struct SlipCompensation {
   double fade_start = 0.0, fade_time = 1.0, freeze = 1e9;  ///< run time, s
@@ -66,36 +68,43 @@ struct SlipCompensation {
   std::mt19937_64 rng;
   std::normal_distribution<double> noise{0.0, 1.0};
   bool noisy = false, started = false;
-  double x0 = 0.0, theta0 = 0.0, measured = 0.0, next_sample = 0.0, last_t = 0.0;
+  double x0 = 0.0, theta0 = 0.0, measured = 0.0, planned = 0.0, next_sample = 0.0, last_t = 0.0;
   double correction = 0.0, speed = 0.0;  ///< D, m, and its rate, m/s
 
   void seed(std::uint64_t s) {
     noisy = s != 0;
     rng.seed(s);
   }
-  void apply(World& w, double t, robot::RobotCommand<double>& c) {
+  //! The correction to add to the wheel's angle command, rad, at run time t (s, called every trajectory
+  //! period): `x` the torso's position along the course now (m, the physics' truth: the estimate is drawn from
+  //! it at `rate_hz` and held), `wheel_command` the scenario's wheel angle command (rad, uncorrected).
+  double update(double t, double x, double wheel_command) noexcept {
     if (!started) {
-      x0 = (rotation_t * w.torso_position()).x();
-      theta0 = c.wheel_angle;
-      measured = x0;
+      x0 = x;
+      theta0 = wheel_command;
+      measured = planned = x0;
       last_t = t;
       started = true;
     }
-    if (t >= next_sample) {  // a new pose estimate, held until the next
+    if (t >= next_sample) {  // a new pose estimate and the plan at its instant, held until the next
       next_sample += 1.0 / rate_hz;
-      measured = (rotation_t * w.torso_position()).x() + (noisy ? sigma * noise(rng) : 0.0);
+      measured = x + (noisy ? sigma * noise(rng) : 0.0);
+      planned = x0 + wheel_radius * (wheel_command - theta0);
     }
     const double dt = t - last_t;
     double target = 0.0;  // the correction's speed the error asks for, m/s
     if (t >= fade_start && t < freeze) {
       const double u = std::clamp((t - fade_start) / fade_time, 0.0, 1.0);
-      const double planned = x0 + wheel_radius * (c.wheel_angle - theta0);
       target = u * u * (3.0 - 2.0 * u) * std::clamp((planned - measured) / tau, -max_speed, max_speed);
     }
     speed += std::clamp(target - speed, -max_acceleration * dt, max_acceleration * dt);  // after `freeze` to 0
     correction += speed * dt;
     last_t = t;
-    c.wheel_angle += correction / wheel_radius;
+    return correction / wheel_radius;
+  }
+  //! update() on the torso's course position in `w`, added to `c`'s wheel angle.
+  void apply(World& w, double t, robot::RobotCommand<double>& c) noexcept {
+    c.wheel_angle += update(t, (rotation_t * w.torso_position()).x(), c.wheel_angle);
   }
 };
 }  // namespace detail

@@ -3,7 +3,9 @@
 // composition of the MJCF's positions, quaternions and joint axes) must equal the arms' closed-form
 // fk() for random in-limit joint angles, and MuJoCo's centre of mass the library's centre_of_mass().
 // The oracle is MuJoCo's, written independently of this library. Also: an inclined floor is where
-// ModelOptions::floor_rotation puts it, and CourseTracker's progress along out-and-back courses.
+// ModelOptions::floor_rotation puts it, CourseTracker's progress along out-and-back courses, exp3's and exp4's
+// slip compensation on a plant that slips, and exp4's friction check's load share against MuJoCo's contact
+// forces.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "arms/robot.hpp"
 #include "mujoco/arms_model.hpp"
 #include "mujoco/experiment.hpp"
+#include "mujoco/experiments.hpp"
 #include "mujoco/world.hpp"
 #include "support/test_config.hpp"
 
@@ -205,3 +208,121 @@ TEST(CourseTracker, FollowsOutAndBackCourses) {
 }
 
 }  // namespace
+
+// SlipCompensation on a plant whose wheel tracks its corrected command exactly and slips by random amounts
+// at random times (steps and ramps, up to 2.5 cm in all, during the first 4 s of the drive): the torso is at
+// x = x0 + r (theta - theta0) - s(t). Oracle: the plan's course position x0 + r (theta_plan - theta0) and the
+// injected slip. Asserted: no correction before the fade-in; the correction's speed and acceleration within
+// their bounds at every period; at the freeze (6 s after the last slip) the torso within 20 um of its plan
+// without noise, 1.2 mm with the 2 mm estimate noise (6 sigma of the integrator's 0.2 mm); after the
+// freeze the correction moves by at most max_speed^2 / (2 max_acceleration).
+TEST(SlipCompensation, TakesUpRandomSlipsWithinItsBounds) {
+  std::mt19937_64 rng(arms::test::kSeed + 1811);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double T = 0.0005, r = 0.06;
+  for (long trial = 0; trial < arms::test::scaled(60); ++trial) {
+    arms::mujoco::detail::SlipCompensation c;
+    const bool flat = trial % 2 == 1;  // exp3's bounds, else exp4's
+    c.max_speed = flat ? 0.075 : 0.01;
+    c.max_acceleration = flat ? 0.15 : 0.05;
+    c.fade_start = 1.0;
+    c.fade_time = 1.0 + u01(rng);
+    c.freeze = 11.0;
+    c.wheel_radius = r;
+    const bool noisy = trial % 3 == 0;
+    c.seed(noisy ? static_cast<std::uint64_t>(trial + 1) : 0);
+    // Wheel plan: rate w (rad/s) from t = 1 s, random sign; slips: 1-4 events in [1, 5] s, each a step or a ramp.
+    const double w = (u01(rng) < 0.5 ? -1.0 : 1.0) * 2.5 * u01(rng);
+    struct Event {
+      double t0, t1, amount;
+    };
+    std::vector<Event> events;
+    const int n = 1 + static_cast<int>(4.0 * u01(rng));
+    for (int k = 0; k < n; ++k) {
+      const double t0 = 1.0 + 4.0 * u01(rng);
+      events.push_back({t0, std::min(5.0, t0 + (u01(rng) < 0.5 ? 0.0 : 0.5 * u01(rng))), (u01(rng) - 0.5) * 0.025 / n * 2.0});
+    }
+    const auto slip = [&](double t) {
+      double s = 0.0;
+      for (const Event& e : events) {
+        s += t >= e.t1 ? e.amount : t > e.t0 ? e.amount * (t - e.t0) / (e.t1 - e.t0) : 0.0;
+      }
+      return s;
+    };
+    double prev_corr = 0.0, prev_speed = 0.0, corr_at_freeze = 0.0, x_err_at_freeze = 0.0;
+    double offset = 0.0;
+    const double x0 = 0.3, theta0 = 0.7;
+    for (long k = 0; k <= 26000; ++k) {
+      const double t = static_cast<double>(k) * T;
+      const double theta_plan = theta0 + (t > 1.0 ? w * (t - 1.0) : 0.0);
+      const double x = x0 + r * (theta_plan + offset - theta0) - slip(t);  // the wheel tracks plan + offset
+      offset = c.update(t, x, theta_plan);
+      const double corr = offset * r;
+      if (t < c.fade_start) {
+        ASSERT_EQ(corr, 0.0) << "trial " << trial;
+      }
+      if (k > 0) {
+        const double speed = (corr - prev_corr) / T;
+        ASSERT_LE(std::fabs(speed), c.max_speed * (1.0 + 1e-9)) << "trial " << trial << " t " << t;
+        ASSERT_LE(std::fabs(speed - prev_speed), c.max_acceleration * T * (1.0 + 1e-6) + 1e-12) << "trial " << trial << " t " << t;
+        prev_speed = speed;
+      }
+      prev_corr = corr;
+      if (std::fabs(t - c.freeze) < 0.5 * T) {
+        corr_at_freeze = corr;
+        x_err_at_freeze = x - (x0 + r * (theta_plan - theta0));
+      }
+    }
+    EXPECT_NEAR(x_err_at_freeze, 0.0, noisy ? 0.0012 : 2e-5) << "trial " << trial << " slip " << slip(6.0);
+    EXPECT_LE(std::fabs(prev_corr - corr_at_freeze), c.max_speed * c.max_speed / (2.0 * c.max_acceleration) + 1e-9)
+        << "trial " << trial;
+  }
+}
+
+// exp4's friction check: the wheel's share of the normal load driving down with the feet lifted, from the mass
+// model (detail::drive_friction_needed), against MuJoCo's contact forces in the closed-loop run, averaged over
+// 1 s mid-cruise (the wheel's torque ripple moves them by a few newtons), at two random slopes in 3-15 deg
+// (friction 1: no slip). Within 2 % of the load.
+TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
+  std::mt19937_64 rng(arms::test::kSeed + 1812);
+  std::uniform_real_distribution<double> slope(3.0, 15.0);
+  for (int trial = 0; trial < 2; ++trial) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp4";
+    o.friction = 1.0;
+    o.slope_deg = slope(rng);
+    o.render = false;
+    arms::mujoco::Experiment e;
+    std::string error;
+    ASSERT_TRUE(arms::mujoco::build_experiment(o, e, error)) << error;
+    // The drive down's cruise in run time: the last 1 s of the 3.8 s before the ramp-down (lead-in 1 s, walk,
+    // lift 1 s, steer 1 s, ramp 1 s, cruise, ramp 1 s, steer 1 s, lower 1 s; the scenario ends at the lowering).
+    const double t_end_cruise = e.lead_in + (e.scenario.end_time() - e.scenario.start_time()) - 3.0;
+    double wheel_n = 0.0, total_n = 0.0;
+    e.hook = [&](arms::mujoco::World& w, double t) {
+      if (t < t_end_cruise - 1.0 || t > t_end_cruise) return;
+      const mjModel* m = w.model();
+      const mjData* d = w.data();
+      const int wheel = mj_name2id(m, mjOBJ_BODY, "wheel");
+      for (int i = 0; i < d->ncon; ++i) {
+        double f[6];
+        mj_contactForce(m, d, i, f);
+        const int g = d->contact[i].geom1 == 0 ? d->contact[i].geom2 : d->contact[i].geom1;
+        total_n += f[0];
+        if (m->geom_bodyid[g] == wheel) wheel_n += f[0];
+      }
+    };
+    arms::mujoco::RunOptions run = o;
+    run.duration = t_end_cruise + 0.01;
+    arms::mujoco::Runner runner(run, e);
+    ASSERT_TRUE(runner.setup(error)) << error;
+    (void)runner.run(nullptr, 1);
+    ASSERT_GT(total_n, 0.0);
+    const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
+    // The model's share at mid-cruise (the share is constant along the cruise: the posture is).
+    double share = 0.0;
+    const double t_mid = e.scenario.end_time() - 3.5;  // scenario time, mid-way through the last second of the cruise
+    (void)arms::mujoco::detail::drive_friction_needed(e.scenario, t_mid, th, 0.225, &share);
+    EXPECT_NEAR(wheel_n / total_n, share, 0.02) << "slope " << o.slope_deg;
+  }
+}
