@@ -284,6 +284,9 @@ TEST(SlipCompensation, TakesUpRandomSlipsWithinItsBounds) {
 // 1 s mid-cruise (the wheel's torque ripple moves them by a few newtons), at two random slopes in 3-15 deg
 // (friction 1: no slip). Within 2 % of the load.
 TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
+#ifdef ARMS_SANITIZED_BUILD
+  GTEST_SKIP() << "two closed-loop exp4 runs (5 s in Release): not in the sanitizer build";
+#endif
   std::mt19937_64 rng(arms::test::kSeed + 1812);
   std::uniform_real_distribution<double> slope(3.0, 15.0);
   for (int trial = 0; trial < 2; ++trial) {
