@@ -80,8 +80,8 @@ struct Experiment {
   //! Called every trajectory period before the update (t in s): e.g. a weld switched on.
   std::function<void(World&, double)> hook;
   //! Feedback from simulated sensors onto the sampled command (t in s, run time), called every trajectory
-  //! period after the scenario is sampled and before the controller's update: e.g. exp4's wheel angle
-  //! corrected by its slip, estimated from a pose estimate. The controller's trajectory modification keeps
+  //! period after the scenario is sampled and before the controller's update: e.g. exp3's and exp4's wheel
+  //! angle closed on a pose estimate (experiments.hpp). The controller's trajectory modification keeps
   //! the corrected reference within the joints' limits, as for any command.
   std::function<void(World&, double, robot::RobotCommand<double>&)> feedback;
   //! The object's distance to the arms that hold it is within reach (m): the carried criterion.

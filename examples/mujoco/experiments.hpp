@@ -40,9 +40,9 @@ namespace detail {
 //! goes to 0 at the acceleration bound, a step in it would kick the wheel's PSMC.
 //!
 //! The friction cone bounds it. Driving down with the feet lifted, only the active wheel grips along the slope
-//! (the passive wheels roll freely): it holds m g sin(theta) on its share of the normal load, about 47 % at
-//! 10 deg, so at friction 0.5 it uses 76 % of its cone at constant speed, and the wheel's torque ripple (its
-//! PSMC on the quantized encoder, +-0.3 Nm, +-5 N at the rim) takes that to 95 %. A correction that asks the
+//! (the passive wheels roll freely): it holds m g sin(theta) on its share of the normal load, 46 % at 10 deg,
+//! so at friction 0.5 it uses 76 % of its cone at constant speed, and the wheel's torque ripple (its PSMC on
+//! the quantized encoder, +-0.3 Nm, +-5 N at the rim) takes that to 94-98 %. A correction that asks the
 //! wheel to brake harder while it slides makes it slide more (unbounded, the torso ran 11 cm down the slope).
 //! So dD/dt is bounded by `max_speed` and its change by `max_acceleration`: on exp4's incline 1 cm/s and
 //! 0.05 m/s^2 (0.6 N at the rim, 2 % of the wheel's cone at friction 0.5), so the correction never adds a
@@ -299,9 +299,9 @@ inline bool require_stability(const motion::Scenario& scenario, const Eigen::Vec
 //! the weight's line through it on the ground plane (gravity turned by the slope theta towards the passive
 //! wheels), and the wheel's share of the normal load on the tricycle of the wheel's contact and the passive axle:
 //! share = (x_weight - x_axle) / (x_wheel - x_axle). The wheel must hold m g sin(theta) plus m a_max braking on
-//! share m g cos(theta): mu >= (sin(theta) + a_max / g) / (share cos(theta)). (The zero-moment point's shift by the
-//! braking, h a / g, about 6 mm, is left out; the share it moves is 1 %.) Also returns the share. NaN when the
-//! weight's line is not between the axle and the wheel.
+//! share m g cos(theta): mu >= (sin(theta) + a_max / g) / (share cos(theta)). (Left out: the braking shifts the
+//! zero-moment point downhill by h a / g, about 5 mm, which lowers the share by 1 %, inside exp4's margin.)
+//! Also returns the share. NaN when the weight's line is not between the axle and the wheel.
 inline double drive_friction_needed(const motion::Scenario& scenario, double t, double theta, double a_max,
                                     double* share_out = nullptr) {
   const motion::RobotModel model;
@@ -368,15 +368,17 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   // on the quantized encoder) on the 1.1 Nm it holds at 10 deg.
   constexpr double kFrictionMargin = 1.1;
   const double t_walk = walked.scenario.end_time() - walked.scenario.start_time();
-  const double t_cruise = g.scenario.start_time() + t_walk + down.lift_time + down.steer_time + down.ramp_time + 0.5 * down.cruise_time;
+  const double t_cruise =
+      g.scenario.start_time() + t_walk + down.lift_time + down.steer_time + down.ramp_time + 0.5 * down.cruise_time;
   double share = 0.0;
-  const double mu_needed = detail::drive_friction_needed(g.scenario, t_cruise, th, 1.5 * std::fabs(down.v) / down.ramp_time, &share);
+  const double a_max = 1.5 * std::fabs(down.v) / down.ramp_time;
+  const double mu_needed = detail::drive_friction_needed(g.scenario, t_cruise, th, a_max, &share);
   if (!(o.friction >= kFrictionMargin * mu_needed)) {
     char buf[320];
     std::snprintf(buf, sizeof(buf),
-                  "exp4 scenario: the ground's friction %g cannot hold the robot driving down %g deg: the active wheel, "
-                  "the only contact gripping along the slope with the feet lifted, carries %.0f %% of the load and needs "
-                  "friction %.2f (%.2f with the margin %.1f)",
+                  "exp4 scenario: the ground's friction %g cannot hold the robot driving down %g deg: the active "
+                  "wheel, the only contact gripping along the slope with the feet lifted, carries %.0f %% of the load "
+                  "and needs friction %.2f (%.2f with the margin %.1f)",
                   o.friction, slope_deg, 100.0 * share, mu_needed, kFrictionMargin * mu_needed, kFrictionMargin);
     error = buf;
     return false;
@@ -386,7 +388,8 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   e.planned_min_height = up.stance.height;
   e.model.floor_rotation = Eigen::AngleAxisd(-th, Eigen::Vector3d::UnitY()).toRotationMatrix();
   char buf[200];
-  std::snprintf(buf, sizeof(buf), "slope %g deg (an incline rising along x, %.3f m climbed on it; the drive down needs friction %.2f)",
+  std::snprintf(buf, sizeof(buf),
+                "slope %g deg (an incline rising along x, %.3f m climbed on it; the drive down needs friction %.2f)",
                 slope_deg, climb, mu_needed);
   e.terrain = buf;
   e.reach_x = 0.85 * climb;

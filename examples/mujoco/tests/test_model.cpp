@@ -240,7 +240,8 @@ TEST(SlipCompensation, TakesUpRandomSlipsWithinItsBounds) {
     const int n = 1 + static_cast<int>(4.0 * u01(rng));
     for (int k = 0; k < n; ++k) {
       const double t0 = 1.0 + 4.0 * u01(rng);
-      events.push_back({t0, std::min(5.0, t0 + (u01(rng) < 0.5 ? 0.0 : 0.5 * u01(rng))), (u01(rng) - 0.5) * 0.025 / n * 2.0});
+      const double t1 = std::min(5.0, t0 + (u01(rng) < 0.5 ? 0.0 : 0.5 * u01(rng)));  // a step or a ramp
+      events.push_back({t0, t1, (u01(rng) - 0.5) * 0.05 / n});  // |sum| <= 2.5 cm
     }
     const auto slip = [&](double t) {
       double s = 0.0;
@@ -264,7 +265,8 @@ TEST(SlipCompensation, TakesUpRandomSlipsWithinItsBounds) {
       if (k > 0) {
         const double speed = (corr - prev_corr) / T;
         ASSERT_LE(std::fabs(speed), c.max_speed * (1.0 + 1e-9)) << "trial " << trial << " t " << t;
-        ASSERT_LE(std::fabs(speed - prev_speed), c.max_acceleration * T * (1.0 + 1e-6) + 1e-12) << "trial " << trial << " t " << t;
+        ASSERT_LE(std::fabs(speed - prev_speed), c.max_acceleration * T * (1.0 + 1e-6) + 1e-12)
+            << "trial " << trial << " t " << t;
         prev_speed = speed;
       }
       prev_corr = corr;
