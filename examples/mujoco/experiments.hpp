@@ -163,7 +163,7 @@ inline bool build_exp2(const RunOptions&, Experiment& e, std::string& error) {
 //!    press the box onto the block, 24-42 N, so the drag is 19-32 N against the wheel's 22-25 N) and the
 //!    robot drove 23-36 % short. The drive is closed on a pose estimate (detail::SlipCompensation, as
 //!    exp4's) with the correction's speed up to half the drive's and 0.15 m/s^2: it makes the loss up once
-//!    the box is off the block (0.671-0.675 m of 0.675 m at friction 0.5-1.2 with the 1 kg payload).
+//!    the box is off the block (0.668-0.675 m of 0.675 m at friction 0.5-1.2 with the 1 kg payload).
 //! Carried: from the closed grasp to the release, the object's centre above 2 cm and within 0.15 m of
 //! the feet's midpoint.
 inline bool build_exp3(const RunOptions& o, Experiment& e, std::string& error) {

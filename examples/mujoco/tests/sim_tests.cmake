@@ -36,7 +36,7 @@ else()
   arms_sim_test(exp3 run --experiment exp3)
   # The heaviest payload at the lowest friction with the lightest robot: open loop the wheel slipped while the
   # box was dragged off its block and the robot drove 0.429 m of 0.675 m (15 % allowed); closed on the pose
-  # estimate, 0.671 m. About 4 s.
+  # estimate, 0.668 m. About 4 s.
   arms_sim_test(exp3_low_friction run --experiment exp3 --friction 0.5 --payload-kg 1 --mass-scale 0.8)
   arms_sim_test(exp6 run --experiment exp6)
   arms_sim_test(exp4 run --experiment exp4)
