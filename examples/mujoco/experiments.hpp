@@ -278,10 +278,12 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   // wheel reaches x_B 0.40-0.52 m at the home height, 0.50-0.54 m 8 cm higher; a leg's knee folds to its
   // limit when its foot is within about 14-16 cm below the torso near the hip (x_B 0-0.13 m).
   const double x0 = approach;                 // the torso where the wheel is lifted
-  // The torso lags its plan by 2-4 cm when it gets to the face (the crawl's wheel slip, open loop): the
-  // step-up is planned 2 cm further on (the passive wheels 1 cm into the face, the feet 6.5 cm past the
-  // edge), so the feet land 2.5-4.5 cm past it; planned at the face, they landed on the edge at mass x0.9
-  // and seed 3 and slid off as the rear rose.
+  // The step-up is planned 2 cm further on than the face (the passive wheels 1 cm into it, the feet 6.5 cm
+  // past the edge): the passive wheels stop against the face, 1.1 cm short of the plan, which registers
+  // the torso on the step whatever the crawl lost on the way (open loop; now 1-4 mm, 2-4 cm before the
+  // wheel's angle rolled it without slip, terrain.hpp "Rolling"), so the feet land about 5.4 cm past the
+  // edge. Planned at the face, with the old 2-4 cm lag, they landed on the edge at mass x0.9 and seed 3
+  // and slid off as the rear rose.
   const double kLag = 0.02;
   g.x_step = x0 + stance.wheel_x + 0.07;      // the wheel's contact 7 cm before the face
   g.x_lawn = g.x_step + 0.72;
@@ -393,6 +395,14 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   e.planned_min_height = stance.height;
   e.planned = p.planned();
   e.model.extra_worldbody = g.mjcf(o.friction);
+  // PSMC's M for the legs' load: with Arm 1's wheel lifted (onto the step and down it) the feet carry the
+  // front, up to 80 % of the robot, about 5 kg per leg, 0.14 m ahead of the hip: 5 x 0.14^2 = 0.1 kg m^2
+  // at the hip pitch (theta22/32), 4 x the library's 0.025 (Arm 1's case, Experiment::psmc_inertia). With
+  // the library's M the legs rang there in a 3-4 Hz limit cycle at F (theta22/32), the passive wheels
+  // bouncing and the feet sliding at up to 20 N (friction 0.5: the torso 2.5 cm back, the rear never
+  // lifted). The hip roll and the knee at 2 x (0.1, 0.05 kg m^2): no motor saturates there then; the knee
+  // at 0.1 saturates through its series spring.
+  e.psmc_inertia = {{0.2, 0.2, 0.0, 0.1, 0.1, 0.05, 0.1, 0.1, 0.05, 0.0, 0.0, 0.0}};
   char buf[200];
   std::snprintf(buf, sizeof(buf), "step %g mm at x = %.2f m, plateau %.2f m, lawn %g deg (stability margin %.3f m)",
                 step * 1e3, g.x_step, g.x_lawn - g.x_step, slope_deg, margin);

@@ -23,6 +23,36 @@
 //! robot during it (SupportMask), and check_stability() checks the centre of mass over their polygon
 //! with the stated margin at every 0.5 ms sample (the contacts and the centre of mass turned by the
 //! torso's pitch into the ground frame, where the weight acts straight down).
+//!
+//! ## Rolling (the wheel's angle where the wheel stays on the ground)
+//! The wheel is position-controlled like every joint, and so are the legs whose feet stand on the ground:
+//! any difference between the wheel's commanded turn and the turn that rolls it along its commanded path
+//! is a fight between the wheel and the feet through the ground, bounded only by friction (the weaker
+//! contact slips: the feet, which carry least). So every segment in which the wheel stays on the ground
+//! (moves, carries, the wheel rolled by Arm 1, posture shifts and pitches over it) gets keyframes along it
+//! (kRollKeyframes) with the wheel angle that rolls it without slip: the wheel's turn about the course's
+//! y axis is the torso's pitch + the shank angle phi1 + phi2 + theta_w (wheel_arm.hpp, steering 0), and
+//! rolling without slip turns it by the centre's path on the terrain / r, so theta_w changes by that path
+//! / r less the change of pitch + phi1 + phi2 (fork_angle()). Arm 1 folding by 3 cm turns the fork by
+//! about 0.17 rad (1 cm of wheel travel); raising the rear on Arms 1-3 turns it too. The keyframe rates
+//! are the central differences of that angle, scaled so that the sampler's integral of them over the
+//! segment (detail::hermite_integral(), the sampler's interpolant: with zero tangents at the segment's
+//! rest ends) is the segment's turn exactly. Before, the rates were the smoothstep speed at 8 keyframes,
+//! whose interpolant integrates 1.6 % short (2.8 % at 6): 1.6 mm per 10 cm step of the crawl, which the
+//! feet lost by slipping; and posture shifts did not turn the wheel at all.
+//!
+//! ## Friction (designed for a ground friction of at least kDesignFriction = 0.5)
+//! The passive wheels roll freely: only the active wheel (and the feet, when they bear) can hold and
+//! accelerate the robot along the ground. wheel_friction_needed() is the planar statics of the tricycle
+//! (the weight on the active and the passive wheels only; the feet's share, a few N each, is the margin):
+//! the wheel's tangential over its normal force for a given acceleration. A move (move()) is made at
+//! least long enough (min_duration()) that at each of its keyframes the smoothstep's acceleration
+//! d (6 - 12 s) / T^2 needs at most what holding the robot there needs plus kAccelerationShare of the
+//! rest of the design friction (MuJoCo's soft contacts creep as the ratio nears the cone's edge: a wheel
+//! at 0.37-0.44 of a friction of 0.5 slid at 4 cm/s); a plan whose wheel cannot hold the robot at all at
+//! the design friction is refused. On level ground a 0.1 m step of the crawl then takes at least 0.74 s
+//! (Arm 1's wheel at x_B 0.45 m); with the whole robot on the lawn, where the wheel alone holds it
+//! (0.23, 0.31, 0.395 of the normal force at 6, 8, 10 deg), 1.05, 1.28, 1.76 s.
 #pragma once
 
 #include <algorithm>
@@ -35,6 +65,7 @@
 
 #include <Eigen/Core>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/motion.hpp"
 #include "arms/robot.hpp"
 #include "mujoco/experiment.hpp"
@@ -61,6 +92,14 @@ struct StepLawn {
     const double lawn = height + (x - x_lawn) * std::tan(slope) + r / std::cos(slope);
     return std::max(plateau, lawn);
   }
+  //! The incline (rad) of the plane a sphere of radius r resting on the terrain at x touches: the lawn's
+  //! where its tangent height is the higher one (sphere_centre_z), else 0.
+  [[nodiscard]] double contact_slope(double x, double r) const noexcept {
+    if (x < x_step) return 0.0;
+    const double plateau = height + r;
+    const double lawn = height + (x - x_lawn) * std::tan(slope) + r / std::cos(slope);
+    return lawn > plateau ? slope : 0.0;
+  }
   //! The MJCF of the step and the lawn (world geoms, the floor's friction).
   [[nodiscard]] std::string mjcf(double friction) const {
     const double half_y = 1.0;
@@ -82,6 +121,35 @@ struct StepLawn {
     return xml;
   }
 };
+
+namespace detail {
+//! The integral from t[0] to t.back() of the sampler's interpolant of the keyframe values y at times t
+//! (scenario_sampler.hpp: the cubic Hermite through them with the Fritsch-Carlson / Brodlie tangents),
+//! with zero tangents at both ends: what the sampler integrates into the wheel's commanded angle over a
+//! rolling segment that starts and ends at rest (TerrainPlanner's "Rolling"). Per segment of length h
+//! the integral of the Hermite cubic is h (y0 + y1) / 2 + h^2 (m0 - m1) / 12.
+inline double hermite_integral(const std::vector<double>& t, const std::vector<double>& y) {
+  const std::size_t n = t.size();
+  std::vector<double> m(n, 0.0);
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const double h0 = t[k] - t[k - 1], h1 = t[k + 1] - t[k];
+    const double d0 = (y[k] - y[k - 1]) / h0, d1 = (y[k + 1] - y[k]) / h1;
+    if (d0 * d1 > 0.0) {
+      const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
+      const double cap = 3.0 * std::fmin(std::fabs(d0), std::fabs(d1));
+      m[k] = (w1 + w2) / (w1 / d0 + w2 / d1);
+      m[k] = d0 > 0.0 ? std::fmin(m[k], cap) : std::fmax(m[k], -cap);
+      if (arms::detail::exactly_equal(d0, d1)) m[k] = d0;  // as the sampler: linear stays linear
+    }
+  }
+  double sum = 0.0;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double h = t[k + 1] - t[k];
+    sum += h * (0.5 * (y[k] + y[k + 1]) + h * (m[k] - m[k + 1]) / 12.0);
+  }
+  return sum;
+}
+}  // namespace detail
 
 //! Which contacts support the robot during a segment.
 enum SupportBits : std::uint8_t { kWheel = 1, kFoot2 = 2, kFoot3 = 4, kPassive = 8, kAll = 15 };
@@ -115,29 +183,24 @@ class TerrainPlanner {
     return {x, 0.0, g_.sphere_centre_z(x, r) - r};
   }
 
-  //! Moves the body by d along x in `duration` (smoothstep), rolling on the active and passive wheels:
-  //! the feet fixed on the ground (lifted = false) or carried lifted at `lifted2/3` (torso frame).
+  //! Moves the body by d along x in `duration` (smoothstep; longer where the friction needs it: min_duration()),
+  //! rolling on the active and passive wheels: the feet fixed on the ground (lifted = false) or carried
+  //! lifted at `lifted2/3` (torso frame).
   void move(double d, double duration, bool lifted) {
-    const double x0 = st_.pose.x, t0 = t_;
-    const int n = 8;
-    const double r = model_.body.arm1.wheel_radius;
-    for (int k = 1; k <= n; ++k) {
-      const double s = static_cast<double>(k) / n;
+    const double x0 = st_.pose.x;
+    const auto place = [this, x0, d, lifted](double s) {
       const double x = x0 + d * motion::detail::smoothstep(s);
       st_.pose.x = x;
       st_.pose.height = rest_height(x);
       if (follow_) settle(x);
-      const double wx = x + wheel_dx_;
-      st_.wheel_contact = wheel_on_ground(wx);
-      const double slope = (g_.sphere_centre_z(wx + 1e-4, r) - g_.sphere_centre_z(wx - 1e-4, r)) / 2e-4;
-      const double speed = k == n ? 0.0 : d * 6.0 * s * (1.0 - s) / duration;  // dx/dt
-      st_.wheel_rate = speed * std::sqrt(1.0 + slope * slope) / r;
+      st_.wheel_contact = wheel_on_ground(x + wheel_dx_);
       if (lifted) {
         st_.foot2 = motion::KeyframeBuilder::to_ground(st_.pose, lifted2_);
         st_.foot3 = motion::KeyframeBuilder::to_ground(st_.pose, lifted3_);
       }
-      add(t0 + s * duration, lifted ? (kWheel | kPassive) : kAll);
-    }
+      return static_cast<std::uint8_t>(lifted ? (kWheel | kPassive) : kAll);
+    };
+    roll(d, duration, kRollKeyframes, true, place);
   }
   //! The torso pitched with the terrain (follow_slope(true)): nose-up by the terrain's incline between
   //! the passive wheels and Arm 1's wheel, the passive wheels resting on it, the torso's x = x.
@@ -161,21 +224,15 @@ class TerrainPlanner {
   //! (smoothstep), the feet fixed and the wheel rolling with the torso (Arm 1 keeps its reach): the
   //! support is the wheel and the feet.
   void carry(double d, double height, double duration) {
-    const double x0 = st_.pose.x, t0 = t_;
-    const int n = 8;
-    const double r = model_.body.arm1.wheel_radius;
-    for (int k = 1; k <= n; ++k) {
-      const double s = static_cast<double>(k) / n;
+    const double x0 = st_.pose.x;
+    const auto place = [this, x0, d, height](double s) {
       const double x = x0 + d * motion::detail::smoothstep(s);
       st_.pose.x = x;
       st_.pose.height = height;
-      const double wx = x + wheel_dx_;
-      st_.wheel_contact = wheel_on_ground(wx);
-      const double slope = (g_.sphere_centre_z(wx + 1e-4, r) - g_.sphere_centre_z(wx - 1e-4, r)) / 2e-4;
-      const double speed = k == n ? 0.0 : d * 6.0 * s * (1.0 - s) / duration;
-      st_.wheel_rate = speed * std::sqrt(1.0 + slope * slope) / r;
-      add(t0 + s * duration, kWheel | kFoot2 | kFoot3);
-    }
+      st_.wheel_contact = wheel_on_ground(x + wheel_dx_);
+      return static_cast<std::uint8_t>(kWheel | kFoot2 | kFoot3);
+    };
+    roll(d, duration, kRollKeyframes, false, place);
   }
   //! Swings foot 2 or 3 (or the wheel: 1) to the ground point `to`: up `clearance` above the higher of
   //! its start and end, across, down (0.3, 0.4, 0.3 of `duration`). The others support it.
@@ -198,19 +255,14 @@ class TerrainPlanner {
     if (which == 1) wheel_dx_ = st_.wheel_contact.x() - st_.pose.x;
   }
   //! Rolls the wheel by dx along x (smoothstep in `duration`), the torso and the feet still: Arm 1
-  //! stretches or folds as its wheel rolls (rate = the wheel centre's path speed / r).
+  //! stretches or folds as its wheel rolls.
   void roll_wheel(double dx, double duration) {
-    const double x0 = st_.wheel_contact.x(), t0 = t_;
-    const int n = 6;
-    const double r = model_.body.arm1.wheel_radius;
-    for (int k = 1; k <= n; ++k) {
-      const double s = static_cast<double>(k) / n;
-      const double wx = x0 + dx * motion::detail::smoothstep(s);
-      st_.wheel_contact = wheel_on_ground(wx);
-      const double slope = (g_.sphere_centre_z(wx + 1e-4, r) - g_.sphere_centre_z(wx - 1e-4, r)) / 2e-4;
-      st_.wheel_rate = k == n ? 0.0 : dx * 6.0 * s * (1.0 - s) / duration * std::sqrt(1.0 + slope * slope) / r;
-      add(t0 + s * duration, raised_ ? (kWheel | kFoot2 | kFoot3) : kAll);
-    }
+    const double x0 = st_.wheel_contact.x();
+    const auto place = [this, x0, dx](double s) {
+      st_.wheel_contact = wheel_on_ground(x0 + dx * motion::detail::smoothstep(s));
+      return static_cast<std::uint8_t>(raised_ ? (kWheel | kFoot2 | kFoot3) : kAll);
+    };
+    roll(dx, duration, kRollKeyframes, false, place);
     wheel_dx_ = st_.wheel_contact.x() - st_.pose.x;
   }
   //! Swings a foot to the terrain at x (its present y).
@@ -221,13 +273,18 @@ class TerrainPlanner {
   //! Moves the torso to (x, height) over the fixed contacts (a posture shift; height above rest_height
   //! lifts the passive wheels off).
   void shift_torso(double x, double height, double duration) {
-    const bool off_before = raised_;
-    st_.pose.x = x;
-    st_.pose.height = height;
-    st_.wheel_rate = 0.0;
-    raised_ = height > rest_height(x) + 1e-6;
+    const bool off_before = raised_, off_after = height > rest_height(x) + 1e-6;
+    const std::uint8_t mask = (off_before || off_after) ? (kWheel | kFoot2 | kFoot3) : kAll;
+    const double x0 = st_.pose.x, h0 = st_.pose.height;
+    const auto place = [this, x0, h0, x, height, mask](double s) {
+      const double w = motion::detail::smoothstep(s);
+      st_.pose.x = x0 + (x - x0) * w;
+      st_.pose.height = h0 + (height - h0) * w;
+      return mask;
+    };
+    roll(0.0, duration, kRollKeyframes, false, place);
+    raised_ = off_after;
     wheel_dx_ = st_.wheel_contact.x() - x;
-    add(t_ + duration, (off_before || raised_) ? (kWheel | kFoot2 | kFoot3) : kAll);
   }
   //! Pitches the torso nose-up by `pitch` (rad, >= 0; 0: back to level) about the passive wheels' axle,
   //! which stay on the ground, the feet fixed: with carry_wheel, Arm 1's wheel stays where it is in the
@@ -239,6 +296,21 @@ class TerrainPlanner {
     const Eigen::Vector3d axle_b(pw.axle_x, 0.0, pw.axle_z);
     const Eigen::Vector3d axle_g = motion::KeyframeBuilder::to_ground(st_.pose, axle_b);
     const Eigen::Vector3d wheel_b = motion::KeyframeBuilder::to_torso(st_.pose, st_.wheel_contact);
+    if (!carry_wheel && (wheel_ground - st_.wheel_contact).norm() < 1e-9) {
+      // The wheel stays on the ground: keyframes along the turn, the wheel rolling with its fork (roll()).
+      const double p0 = st_.pose.pitch;
+      const auto place = [this, p0, pitch, axle_b, axle_g](double s) {
+        st_.pose.pitch = p0 + (-pitch - p0) * motion::detail::smoothstep(s);
+        const Eigen::Vector3d tr = axle_g - st_.pose.rotation() * axle_b;
+        st_.pose.x = tr.x();
+        st_.pose.height = tr.z();
+        return static_cast<std::uint8_t>(kAll);
+      };
+      roll(0.0, duration, kRollKeyframes, false, place);
+      wheel_dx_ = st_.wheel_contact.x() - st_.pose.x;
+      pitched_ = pitch > 0.0;
+      return;
+    }
     st_.pose.pitch = -pitch;
     const Eigen::Vector3d t = axle_g - st_.pose.rotation() * axle_b;
     st_.pose.x = t.x();
@@ -289,6 +361,84 @@ class TerrainPlanner {
   void hold(double duration) {
     st_.wheel_rate = 0.0;
     add(t_ + duration, raised_ ? (kWheel | kFoot2 | kFoot3) : kAll);
+  }
+
+  //! Keyframes per rolling segment (file comment, "Rolling").
+  static constexpr int kRollKeyframes = 32;
+  //! The ground friction the plan is designed for (the low end of arms_sim's --friction range).
+  static constexpr double kDesignFriction = 0.5;
+  static constexpr double kGravity = 9.81;  ///< m/s^2
+
+  //! The centre of mass of state `st` in the course's (x, z) plane (the arms' IK from the last solution).
+  [[nodiscard]] Eigen::Vector2d centre_of_mass_xz(const State& st) const {
+    kinematics::GroundContacts<double> contacts;
+    contacts.wheel = st.wheel_contact;
+    contacts.wheel_heading = st.wheel_heading;
+    contacts.foot2 = st.foot2;
+    contacts.foot3 = st.foot3;
+    Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = com_seed_;
+    const kinematics::PostureResult<double> posture = whole_.torso_ik(st.pose, contacts, q);
+    q = posture.q;
+    q.segment<2>(9) = st.q4;
+    com_seed_ = q;
+    const robot::CentreOfMass com = robot::centre_of_mass(model_.body, masses_, q, Eigen::Vector3d::Zero(), 0.0);
+    const Eigen::Vector3d p = motion::KeyframeBuilder::to_ground(st.pose, com.position);
+    return {p.x(), p.z()};
+  }
+  //! The friction the active wheel needs, |tangential| / normal force, to give the robot in state `st` the
+  //! acceleration `a` (m/s^2, signed, along the passive wheels' ground) with the weight on the active and the
+  //! passive wheels only (file comment, "Friction"); +inf when a normal force would not be positive.
+  [[nodiscard]] double wheel_friction_needed(const State& st, double a) const {
+    const Eigen::Vector2d c = centre_of_mass_xz(st);
+    const double rw = model_.body.arm1.wheel_radius, rp = masses_.passive.radius;
+    const double xw = st.wheel_contact.x();
+    const double tw = g_.contact_slope(xw, rw);
+    const Eigen::Vector2d pw(xw + rw * std::sin(tw), g_.sphere_centre_z(xw, rw) - rw * std::cos(tw));
+    const Eigen::Vector3d axle = motion::KeyframeBuilder::to_ground(
+        st.pose, Eigen::Vector3d(masses_.passive.axle_x, 0.0, masses_.passive.axle_z));
+    const double tp = g_.contact_slope(axle.x(), rp);
+    const Eigen::Vector2d pp(axle.x() + rp * std::sin(tp), axle.z() - rp * std::cos(tp));
+    const Eigen::Vector2d nw(-std::sin(tw), std::cos(tw)), ttw(std::cos(tw), std::sin(tw)),
+        np(-std::sin(tp), std::cos(tp));
+    const auto cross = [](const Eigen::Vector2d& r, const Eigen::Vector2d& f) { return r.x() * f.y() - r.y() * f.x(); };
+    // Unknowns (N_w, F_w, N_p) per unit mass: the forces give the acceleration against gravity, and no
+    // moment about the centre of mass (the torso does not pitch).
+    Eigen::Matrix3d m;
+    m << nw.x(), ttw.x(), np.x(), nw.y(), ttw.y(), np.y(), cross(pw - c, nw), cross(pw - c, ttw), cross(pp - c, np);
+    const Eigen::Vector3d rhs(a * std::cos(tp), kGravity + a * std::sin(tp), 0.0);
+    const Eigen::Vector3d f = m.fullPivLu().solve(rhs);
+    if (!(f[0] > 0.0 && f[2] > 0.0)) return std::numeric_limits<double>::infinity();
+    return std::fabs(f[1]) / f[0];
+  }
+  //! The largest |a| (m/s^2, in the direction `sign`) for which wheel_friction_needed(st, sign |a|) stays within
+  //! kDesignFriction (bisection, 60 halvings of [0, 10 m/s^2]); negative when even a = 0 needs more.
+  [[nodiscard]] double allowed_acceleration(const State& st, double sign) const {
+    const double held = wheel_friction_needed(st, 0.0);
+    if (!(held <= kDesignFriction)) return -1.0;
+    const double usable = held + kAccelerationShare * (kDesignFriction - held);
+    double lo = 0.0, hi = 10.0;
+    if (wheel_friction_needed(st, sign * hi) <= usable) return hi;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (wheel_friction_needed(st, sign * mid) <= usable ? lo : hi) = mid;
+    }
+    return lo;
+  }
+  static constexpr double kAccelerationShare = 0.5;
+  //! The shortest duration (s) of a smoothstep move by d (m) through the states `states` (at s = k / (n - 1))
+  //! whose acceleration d (6 - 12 s) / T^2 stays within allowed_acceleration() at every one; +inf when a
+  //! state cannot be held at all at the design friction.
+  [[nodiscard]] double min_duration(const std::vector<State>& states, double d) const {
+    double t2 = 0.0;
+    const std::size_t n = states.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const double s = n > 1 ? static_cast<double>(k) / static_cast<double>(n - 1) : 0.0;
+      const double shape = d * (6.0 - 12.0 * s);  // the acceleration x T^2
+      const double allowed = allowed_acceleration(states[k], shape >= 0.0 ? 1.0 : -1.0);
+      if (allowed < 0.0) return std::numeric_limits<double>::infinity();
+      if (shape != 0.0) t2 = std::max(t2, std::fabs(shape) / std::max(allowed, 1e-12));
+    }
+    return std::sqrt(t2);
   }
 
   [[nodiscard]] bool ok() const noexcept { return !failed_; }
@@ -353,6 +503,13 @@ class TerrainPlanner {
     return {worst, when};
   }
 
+  //! One rolling segment as planned: its start and end time (s), the wheel centre's course x at both ends
+  //! (m) and the wheel's commanded turn over it (rad, the sampler's integral of the rates: the path / r).
+  struct Roll {
+    double t0 = 0.0, t1 = 0.0, wx0 = 0.0, wx1 = 0.0, turn = 0.0;
+  };
+  [[nodiscard]] const std::vector<Roll>& rolls() const noexcept { return rolls_; }
+
   static constexpr double kFootRadius = 0.015;  ///< ModelOptions::foot_radius
   Eigen::Vector3d lifted2_ = Eigen::Vector3d(0.20, -0.20, -0.12);  ///< torso frame (DriveParameters' lifted_foot)
   Eigen::Vector3d lifted3_ = Eigen::Vector3d(0.20, 0.20, -0.12);
@@ -368,9 +525,95 @@ class TerrainPlanner {
     }
     t_ = t;
     times_.push_back(t);
+    rates_.push_back(st_.wheel_rate);
     xs_.push_back(st_.pose.x);
     pitches_.push_back(st_.pose.pitch);
     masks_.push_back(mask);
+  }
+
+  //! The wheel centre's path on the terrain from course x a to b: its length (signed like b - a), m.
+  [[nodiscard]] double wheel_path(double a, double b) const noexcept {
+    const double r = model_.body.arm1.wheel_radius;
+    const int n = 400;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double x0 = a + (b - a) * i / n, x1 = a + (b - a) * (i + 1) / n;
+      sum += std::hypot(x1 - x0, g_.sphere_centre_z(x1, r) - g_.sphere_centre_z(x0, r));
+    }
+    return b >= a ? sum : -sum;
+  }
+  //! d/dx of the wheel centre's height on the terrain at course x.
+  [[nodiscard]] double wheel_path_slope(double x) const noexcept {
+    const double r = model_.body.arm1.wheel_radius;
+    return (g_.sphere_centre_z(x + 1e-4, r) - g_.sphere_centre_z(x - 1e-4, r)) / 2e-4;
+  }
+  //! The turn of Arm 1's fork about the course's y axis in state `st` (rad, up to a constant): the torso's
+  //! pitch plus the shank angle phi1 + phi2 (wheel_arm.hpp) of the arms' IK. The wheel's own turn is this
+  //! plus theta_w (the wheel joint turns about the fork's y axis, steering 0).
+  [[nodiscard]] double fork_angle(const State& st) const {
+    kinematics::GroundContacts<double> contacts;
+    contacts.wheel = st.wheel_contact;
+    contacts.wheel_heading = st.wheel_heading;
+    contacts.foot2 = st.foot2;
+    contacts.foot3 = st.foot3;
+    const kinematics::PostureResult<double> posture = whole_.torso_ik(st.pose, contacts, com_seed_);
+    com_seed_.segment<9>(0) = posture.q.segment<9>(0);
+    const kinematics::WheelArmParameters<double>& a1 = model_.body.arm1;
+    return st.pose.pitch + a1.axis_sign[0] * posture.q[0] + a1.axis_sign[1] * posture.q[1];
+  }
+  //! A segment of n keyframes at s = k/n, k = 1..n, of `duration` in which the wheel stays on the ground
+  //! (file comment, "Rolling"): place(s) sets the torso and the contacts and returns the support. The
+  //! wheel's commanded angle at each keyframe is the one that rolls it without slip: its centre's path on
+  //! the terrain / r less the turn of its fork (fork_angle()); the keyframe rates are its central
+  //! differences (0 at both ends: the segment starts and ends at rest), scaled so that the sampler's
+  //! integral of them over the segment is the total exactly. friction_limited (a move of the body by d):
+  //! at least min_duration() of the segment's states.
+  template <class Place>
+  void roll(double d, double duration, int n, bool friction_limited, const Place& place) {
+    if (failed_) return;
+    const double r = model_.body.arm1.wheel_radius;
+    std::vector<State> states{st_};
+    std::vector<std::uint8_t> masks;
+    for (int k = 1; k <= n; ++k) {
+      masks.push_back(place(static_cast<double>(k) / n));
+      states.push_back(st_);
+    }
+    if (friction_limited) {
+      const double t_min = min_duration(states, d);
+      if (!std::isfinite(t_min)) {
+        failed_ = true;
+        message_ = "at t = " + std::to_string(t_) + " s the wheel cannot hold the robot at friction " +
+                   std::to_string(kDesignFriction);
+        return;
+      }
+      duration = std::max(duration, t_min);
+    }
+    const auto un = static_cast<std::size_t>(n);
+    std::vector<double> theta(un + 1, 0.0);
+    const double wx0 = states[0].wheel_contact.x(), phi0 = fork_angle(states[0]);
+    for (std::size_t k = 1; k <= un; ++k) {
+      if (masks[k - 1] & kWheel) {
+        theta[k] = wheel_path(wx0, states[k].wheel_contact.x()) / r - (fork_angle(states[k]) - phi0);
+      }
+    }
+    // The sampler's tangent at the first keyframe (rate 0) is 0, so that the integral is the segment's own,
+    // unless the keyframe before it rolled the other way (a monotone crossing of 0): then a 0.1 s rest first.
+    if (n >= 2 && rates_.size() >= 2 && rates_[rates_.size() - 2] * (theta[2] - theta[0]) < 0.0) {
+      st_ = states[0];
+      hold(0.1);
+    }
+    const double t0 = t_;
+    std::vector<double> t(un + 1, t0), y(un + 1, 0.0);
+    for (std::size_t k = 1; k <= un; ++k) t[k] = t0 + duration * static_cast<double>(k) / n;
+    for (std::size_t k = 1; k < un; ++k) y[k] = (theta[k + 1] - theta[k - 1]) / (t[k + 1] - t[k - 1]);
+    const double integral = detail::hermite_integral(t, y);
+    const double scale = std::fabs(theta[un]) > 1e-9 && integral * theta[un] > 0.0 ? theta[un] / integral : 1.0;
+    for (std::size_t k = 1; k <= un; ++k) {
+      st_ = states[k];
+      st_.wheel_rate = scale * y[k];
+      add(t[k], masks[k - 1]);
+    }
+    rolls_.push_back(Roll{t0, t_, wx0, states[un].wheel_contact.x(), theta[un]});
   }
 
   StepLawn g_;
@@ -386,7 +629,10 @@ class TerrainPlanner {
   bool follow_ = false;
   bool failed_ = false;
   std::string message_;
-  std::vector<double> times_, xs_, pitches_;
+  kinematics::WholeBody<double> whole_{model_.body};
+  mutable Eigen::Matrix<double, kinematics::kArmJointCount, 1> com_seed_ = motion::nominal_joints();
+  std::vector<Roll> rolls_;
+  std::vector<double> times_, xs_, pitches_, rates_;
   std::vector<std::uint8_t> masks_;
 };
 
