@@ -278,13 +278,12 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   // wheel reaches x_B 0.40-0.52 m at the home height, 0.50-0.54 m 8 cm higher; a leg's knee folds to its
   // limit when its foot is within about 14-16 cm below the torso near the hip (x_B 0-0.13 m).
   const double x0 = approach;                 // the torso where the wheel is lifted
-  // The step-up is planned 2 cm further on than the face (the passive wheels 1 cm into it, the feet 6.5 cm
-  // past the edge): the passive wheels stop against the face, 1.1 cm short of the plan, which registers
-  // the torso on the step whatever the crawl lost on the way (open loop; now 1-4 mm, 2-4 cm before the
-  // wheel's angle rolled it without slip, terrain.hpp "Rolling"), so the feet land about 5.4 cm past the
-  // edge. Planned at the face, with the old 2-4 cm lag, they landed on the edge at mass x0.9 and seed 3
-  // and slid off as the rear rose.
-  const double kLag = 0.02;
+  // The step-up is planned with the passive wheels touching the face (torso x_step + 0.10, the feet 5.5 cm
+  // past the edge), 1 cm further on than the way down. The crawl gets there within 1-4 mm (the wheel rolls
+  // without slip: terrain.hpp "Rolling"). With the 2-4 cm it lost before, planned at the face, the feet
+  // landed on the edge at mass x0.9 and seed 3 and slid off as the rear rose; planned 1 cm into the face,
+  // the passive wheels stopped against it, the torso 1.1 cm short of the plan for the rest of the course.
+  const double kTouch = 0.01;
   g.x_step = x0 + stance.wheel_x + 0.07;      // the wheel's contact 7 cm before the face
   g.x_lawn = g.x_step + 0.72;
   TerrainPlanner p(g, stance);
@@ -306,17 +305,17 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   p.step_foot(3, x0 + stance.foot_x, 0.8);
   p.step_foot(2, x0 + stance.foot_x, 0.8);
   // Crawl to the face, the feet kept on the lower ground (at most 4 cm before the face), until the
-  // passive wheels are 1 cm before it (torso x_step + 0.09): the feet then behind the hips (x_B -0.13 m).
-  // Step the feet up onto the step 4.5 cm past its edge, behind the hips and the centre of mass (x_B
-  // -0.045 m), the torso pitched 0.1 rad nose-up about the passive wheels: it raises the hips 2-3 cm, which
+  // passive wheels touch it (torso x_step + 0.10; 1 cm before it on the way down): the feet then behind
+  // the hips (x_B -0.14 m). Step the feet up onto the step 5.5 cm past its edge (4.5 cm on the way down),
+  // behind the hips and the centre of mass (x_B -0.045 m), the torso pitched 0.1 rad nose-up about the passive wheels: it raises the hips 2-3 cm, which
   // keeps the knees off their fold limit at the top of the swing (level, the feet landed short, on the
   // edge, and slid off it when the torso rose). Then lift the rear on Arms 1-3 (the support the wheel and
   // the feet, the centre of mass between them) until the passive wheels are 1.5 cm above the plateau,
   // carry the torso 0.13 m over the edge with the wheel rolling along (Arm 1 keeps its reach), set the
   // passive wheels down on the plateau.
-  const double at_face = g.x_step + 0.09 + kLag, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
+  const double at_face = g.x_step + 0.09 + kTouch, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
   const double lifted_height = step + 0.265;
-  const double foot_up = g.x_step + 0.045 + kLag, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
+  const double foot_up = g.x_step + 0.045 + kTouch, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
   const double pitch_feet = 0.1 * std::clamp((step - 0.04) / 0.04, 0.0, 1.0);
   const auto crawl_low = [&](double target) {  // the crawl, the feet on the lower ground
     for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
