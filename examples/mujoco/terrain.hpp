@@ -16,8 +16,8 @@
 //! and Arm 1's wheel; or pitched nose-up about the passive wheels by pitch_up()), its height set by the
 //! passive wheels resting on the terrain; the
 //! wheel's and the feet's heights follow the terrain (a sphere of the wheel's radius, of the foot's, on
-//! it). Moves: the body rolls on the active wheel and the passive wheels (wheel rate = the wheel centre's
-//! path speed / r, the path on the terrain), the feet fixed on the ground or lifted; swings lift one foot
+//! it). Moves: the body rolls on the active wheel and the passive wheels (the wheel rolling without slip
+//! along its path on the terrain: "Rolling"), the feet fixed on the ground or lifted; swings lift one foot
 //! (or the wheel) over its way and set it down on the terrain; posture shifts move the torso over fixed
 //! contacts (raising it lifts the passive wheels off). Every segment records which contacts support the
 //! robot during it (SupportMask), and check_stability() checks the centre of mass over their polygon
@@ -33,13 +33,10 @@
 //! (kRollKeyframes) with the wheel angle that rolls it without slip: the wheel's turn about the course's
 //! y axis is the torso's pitch + the shank angle phi1 + phi2 + theta_w (wheel_arm.hpp, steering 0), and
 //! rolling without slip turns it by the centre's path on the terrain / r, so theta_w changes by that path
-//! / r less the change of pitch + phi1 + phi2 (fork_angle()). Arm 1 folding by 3 cm turns the fork by
-//! about 0.17 rad (1 cm of wheel travel); raising the rear on Arms 1-3 turns it too. The keyframe rates
-//! are the central differences of that angle, scaled so that the sampler's integral of them over the
-//! segment (detail::hermite_integral(), the sampler's interpolant: with zero tangents at the segment's
-//! rest ends) is the segment's turn exactly. Before, the rates were the smoothstep speed at 8 keyframes,
-//! whose interpolant integrates 1.6 % short (2.8 % at 6): 1.6 mm per 10 cm step of the crawl, which the
-//! feet lost by slipping; and posture shifts did not turn the wheel at all.
+//! / r less the change of pitch + phi1 + phi2 (fork_angle()). The keyframe rates are the central
+//! differences of that angle, scaled so that the sampler's integral of them over the segment
+//! (detail::hermite_integral(), the sampler's interpolant, with zero tangents at the segment's rest ends)
+//! is the segment's turn exactly (the smoothstep speed sampled at a few keyframes integrates short).
 //!
 //! ## Friction (designed for a ground friction of at least kDesignFriction = 0.5)
 //! The passive wheels roll freely: only the active wheel (and the feet, when they bear) can hold and
@@ -48,11 +45,9 @@
 //! the wheel's tangential over its normal force for a given acceleration. A move (move()) is made at
 //! least long enough (min_duration()) that at each of its keyframes the smoothstep's acceleration
 //! d (6 - 12 s) / T^2 needs at most what holding the robot there needs plus kAccelerationShare of the
-//! rest of the design friction (MuJoCo's soft contacts creep as the ratio nears the cone's edge: a wheel
-//! at 0.37-0.44 of a friction of 0.5 slid at 4 cm/s); a plan whose wheel cannot hold the robot at all at
-//! the design friction is refused. On level ground a 0.1 m step of the crawl then takes at least 0.74 s
-//! (Arm 1's wheel at x_B 0.45 m); with the whole robot on the lawn, where the wheel alone holds it
-//! (0.23, 0.31, 0.395 of the normal force at 6, 8, 10 deg), 1.05, 1.28, 1.76 s.
+//! rest of the design friction (soft contacts creep as the ratio nears the cone's edge); a plan whose
+//! wheel cannot hold the robot at all at the design friction is refused (docs/simulation.md, "Terrain",
+//! has the numbers).
 #pragma once
 
 #include <algorithm>

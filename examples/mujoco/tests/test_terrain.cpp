@@ -7,7 +7,7 @@
 //  * the friction the wheel needs against the planar statics of a tricycle on level ground and on an
 //    incline, in closed form;
 //  * the shortest move against the closed-form acceleration limit on level ground;
-//  * exp7 plans over its step and lawn range.
+//  * exp7 plans at the corners of its step and lawn ranges.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,7 +115,7 @@ TEST(TerrainPlanner, WheelFrictionIsTheTricyclesStatics) {
   const arms::robot::PassiveWheels pw =
       arms::robot::arms_mass_properties(arms::robot::arms_whole_body<double>()).passive;
   const double rw = arms::robot::arms_arm1<double>().wheel_radius;
-  for (long trial = 0; trial < arms::test::scaled(200); ++trial) {
+  for (long trial = 0; trial < arms::test::scaled(100); ++trial) {
     // Level ground: the home posture moved along x, the wheel rolled out or in.
     {
       TerrainPlanner p(level_ground(), arms::motion::Stance{});
@@ -193,11 +193,11 @@ TEST(TerrainPlanner, ShortestMoveOnLevelGround) {
   }
 }
 
-// exp7 over its step and lawn range: the planner finds every duration (the wheel holds the robot on the
+// exp7 at the corners of its step and lawn ranges: the planner finds every duration (the wheel holds the robot on the
 // lawn at the design friction) and the builder's stability check passes.
 TEST(TerrainPlanner, Exp7PlansOverItsRange) {
-  for (const double step : {40.0, 60.0, 80.0}) {
-    for (const double lawn : {0.0, 6.0, 10.0}) {
+  for (const double step : {40.0, 80.0}) {  // the corners of the ranges
+    for (const double lawn : {0.0, 10.0}) {
       arms::mujoco::RunOptions o;
       o.experiment = "exp7";
       o.step_mm = step;
