@@ -419,7 +419,7 @@ class TerrainPlanner {
     }
     return lo;
   }
-  static constexpr double kAccelerationShare = 0.5;
+  static constexpr double kAccelerationShare = 0.25;
   //! The shortest duration (s) of a smoothstep move by d (m) through the states `states` (at s = k / (n - 1))
   //! whose acceleration d (6 - 12 s) / T^2 stays within allowed_acceleration() at every one; +inf when a
   //! state cannot be held at all at the design friction.
