@@ -31,7 +31,7 @@ else()
   arms_sim_test(exp3 run --experiment exp3)
   arms_sim_test(exp6 run --experiment exp6)
   arms_sim_test(exp4 run --experiment exp4)
-  arms_sim_test(exp7 run --experiment exp7)  # the whole 92 s course: about 12 s on an idle 2-core machine
+  arms_sim_test(exp7 run --experiment exp7)  # the whole 98 s course: 10-13 s on an idle 2-core machine
   # The corner of its ranges at the low friction (the step-up, the lawn and the way back slipped there).
   arms_sim_test(exp7_friction_low run --experiment exp7 --friction 0.5 --slope-deg 10 --mass-scale 1.2)
 endif()
