@@ -449,11 +449,12 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   // wheel reaches x_B 0.40-0.52 m at the home height, 0.50-0.54 m 8 cm higher; a leg's knee folds to its
   // limit when its foot is within about 14-16 cm below the torso near the hip (x_B 0-0.13 m).
   const double x0 = approach;                 // the torso where the wheel is lifted
-  // The torso lags its plan by 2-4 cm when it gets to the face (the crawl's wheel slip, open loop): the
-  // step-up is planned 2 cm further on (the passive wheels 1 cm into the face, the feet 6.5 cm past the
-  // edge), so the feet land 2.5-4.5 cm past it; planned at the face, they landed on the edge at mass x0.9
-  // and seed 3 and slid off as the rear rose.
-  const double kLag = 0.02;
+  // The step-up is planned with the passive wheels touching the face (torso x_step + 0.10, the feet 5.5 cm
+  // past the edge), 1 cm further on than the way down. The crawl gets there within 1-4 mm (the wheel rolls
+  // without slip: terrain.hpp "Rolling"). With the 2-4 cm it lost before, planned at the face, the feet
+  // landed on the edge at mass x0.9 and seed 3 and slid off as the rear rose; planned 1 cm into the face,
+  // the passive wheels stopped against it, the torso 1.1 cm short of the plan for the rest of the course.
+  const double kTouch = 0.01;
   g.x_step = x0 + stance.wheel_x + 0.07;      // the wheel's contact 7 cm before the face
   g.x_lawn = g.x_step + 0.72;
   TerrainPlanner p(g, stance);
@@ -475,17 +476,17 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   p.step_foot(3, x0 + stance.foot_x, 0.8);
   p.step_foot(2, x0 + stance.foot_x, 0.8);
   // Crawl to the face, the feet kept on the lower ground (at most 4 cm before the face), until the
-  // passive wheels are 1 cm before it (torso x_step + 0.09): the feet then behind the hips (x_B -0.13 m).
-  // Step the feet up onto the step 4.5 cm past its edge, behind the hips and the centre of mass (x_B
-  // -0.045 m), the torso pitched 0.1 rad nose-up about the passive wheels: it raises the hips 2-3 cm, which
+  // passive wheels touch it (torso x_step + 0.10; 1 cm before it on the way down): the feet then behind
+  // the hips (x_B -0.14 m). Step the feet up onto the step 5.5 cm past its edge (4.5 cm on the way down),
+  // behind the hips and the centre of mass (x_B -0.045 m), the torso pitched 0.1 rad nose-up about the passive wheels: it raises the hips 2-3 cm, which
   // keeps the knees off their fold limit at the top of the swing (level, the feet landed short, on the
   // edge, and slid off it when the torso rose). Then lift the rear on Arms 1-3 (the support the wheel and
   // the feet, the centre of mass between them) until the passive wheels are 1.5 cm above the plateau,
   // carry the torso 0.13 m over the edge with the wheel rolling along (Arm 1 keeps its reach), set the
   // passive wheels down on the plateau.
-  const double at_face = g.x_step + 0.09 + kLag, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
+  const double at_face = g.x_step + 0.09 + kTouch, over = g.x_step + 0.22, at_face_back = g.x_step + 0.09;
   const double lifted_height = step + 0.265;
-  const double foot_up = g.x_step + 0.045 + kLag, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
+  const double foot_up = g.x_step + 0.045 + kTouch, foot_back = g.x_step + 0.045, foot_down = g.x_step - 0.04;
   const double pitch_feet = 0.1 * std::clamp((step - 0.04) / 0.04, 0.0, 1.0);
   const auto crawl_low = [&](double target) {  // the crawl, the feet on the lower ground
     for (int i = 0; i < 100 && std::fabs(target - p.torso_x()) > 1e-9; ++i) {
@@ -564,6 +565,14 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
   e.planned_min_height = stance.height;
   e.planned = p.planned();
   e.model.extra_worldbody = g.mjcf(o.friction);
+  // PSMC's M for the legs' load: with Arm 1's wheel lifted (onto the step and down it) the feet carry the
+  // front, up to 80 % of the robot, about 5 kg per leg, 0.14 m ahead of the hip: 5 x 0.14^2 = 0.1 kg m^2
+  // at the hip pitch (theta22/32), 4 x the library's 0.025 (Arm 1's case, Experiment::psmc_inertia). With
+  // the library's M the legs rang there in a 3-4 Hz limit cycle at F (theta22/32), the passive wheels
+  // bouncing and the feet sliding at up to 20 N (friction 0.5: the torso 2.5 cm back, the rear never
+  // lifted). The hip roll and the knee at 2 x (0.1, 0.05 kg m^2): no motor saturates there then; the knee
+  // at 0.1 saturates through its series spring.
+  e.psmc_inertia = {{0.2, 0.2, 0.0, 0.1, 0.1, 0.05, 0.1, 0.1, 0.05, 0.0, 0.0, 0.0}};
   char buf[200];
   std::snprintf(buf, sizeof(buf), "step %g mm at x = %.2f m, plateau %.2f m, lawn %g deg (stability margin %.3f m)",
                 step * 1e3, g.x_step, g.x_lawn - g.x_step, slope_deg, margin);

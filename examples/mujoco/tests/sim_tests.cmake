@@ -43,5 +43,7 @@ else()
   # The ground's friction at the range's low end with the lightest robot: open loop, the wheel and the feet
   # slipped 3.7 cm on the 10 deg incline (2 cm allowed); closed on the pose estimate, 2 mm. About 4 s.
   arms_sim_test(exp4_low_friction run --experiment exp4 --friction 0.5 --mass-scale 0.8)
-  arms_sim_test(exp7 run --experiment exp7)  # the whole 88 s course: about 11 s on an idle 2-core machine
+  arms_sim_test(exp7 run --experiment exp7)  # the whole 98 s course: 10-13 s on an idle 2-core machine
+  # The corner of its ranges at the low friction (the step-up, the lawn and the way back slipped there).
+  arms_sim_test(exp7_friction_low run --experiment exp7 --friction 0.5 --slope-deg 10 --mass-scale 1.2)
 endif()
