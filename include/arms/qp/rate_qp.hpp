@@ -293,43 +293,20 @@ void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weigh
   }
 }
 
-//! N = 3 with the divisions taken off the critical path. The slopes and
-//! offsets of every piece the backward pass can create depend on d and the
-//! weights only, never on the minimisers m_h (those only place the pieces'
-//! starts). So all of them, and their roots -offset / slope, are formed
-//! first, independently of one another (the CPU overlaps the 11 divisions),
-//! and the chain m_2 -> m_1 -> m_0 is left with comparisons and selects.
-//! Each piece, test and clamp is formed by the same floating-point
-//! operations, in the same order, as the general backward pass (argmin,
-//! shift_and_add, argmin_shifted): the result is the same bit for bit
-//! (checked against the general pass by the tests of qp/test_rate_qp.cpp).
-//! Bounded work: 11 divisions, at most 2 + 4 piece tests.
-template <typename Scalar>
-struct Piece3 {
-  Scalar slope;
-  Scalar offset;
-  Scalar root;        // -offset / slope
-  Scalar root_left;   // the root of this piece shifted left into G_0'
-  Scalar root_right;  // ... shifted right
-  Scalar slope0;      // slope + w0
-  Scalar offset_left;   // (offset + slope ah) - w0 d0
-  Scalar offset_right;  // (offset + slope al) - w0 d0
-};
-
-template <typename Scalar>
-[[nodiscard]] Piece3<Scalar> piece3(Scalar slope, Scalar offset, Scalar al, Scalar ah, Scalar w0, Scalar wd0) noexcept {
-  Piece3<Scalar> q;
-  q.slope = slope;
-  q.offset = offset;
-  q.root = -offset / slope;
-  q.slope0 = slope + w0;
-  q.offset_left = (offset + slope * ah) - wd0;
-  q.offset_right = (offset + slope * al) - wd0;
-  q.root_left = -q.offset_left / q.slope0;
-  q.root_right = -q.offset_right / q.slope0;
-  return q;
-}
-
+//! N = 3, specialised: the same pieces, tests and clamps as the general
+//! backward pass (argmin, shift_and_add, argmin_shifted), formed by the same
+//! floating-point operations in the same order, so the result is the same
+//! bit for bit (checked against the general pass by the tests of
+//! qp/test_rate_qp.cpp). What differs is only the bookkeeping: G_2' has one
+//! piece, so G_1' is one of three layouts ([left, flat, right] less the far
+//! branch when m_2 was clamped) and its minimiser is chosen by at most two
+//! tests; G_0' is scanned as it is generated, without being stored. Each
+//! minimiser divides once, after its piece is chosen: 3 divisions in all (the
+//! chosen piece's root -offset / slope is the quotient the general pass
+//! forms). m_2 and m_1 depend on the commands only, not on theta_ref[k-1],
+//! so only the scan of G_0' and its one division are on the path from one
+//! sample's reference to the next.
+//! Bounded work: 3 divisions, at most 2 + 4 piece tests.
 template <typename Scalar>
 void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight, Scalar vl, Scalar vh, Scalar al,
                Scalar ah, std::array<Scalar, 3>& m) noexcept {
@@ -339,109 +316,118 @@ void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weig
   const Scalar w2 = weight[2];
   const Scalar wd0 = w0 * d[0];
   const Scalar wd1 = w1 * d[1];
-  // G_2' (one piece) and its minimiser.
+  // G_2' (one piece) and its minimiser (argmin of one piece: max with -inf
+  // and min with +inf leave the root as it is).
   const Scalar o2 = -w2 * d[2];
-  const Scalar u2 = std::min(std::max(-o2 / w2, -kInf), kInf);
-  // Every piece G_1' can have: the left branch, the flat bottom, the right branch.
-  const Piece3<Scalar> left = piece3(w2 + w1, (o2 + w2 * ah) - wd1, al, ah, w0, wd0);
-  const Piece3<Scalar> flat = piece3(Scalar(0) + w1, Scalar(0) - wd1, al, ah, w0, wd0);
-  const Piece3<Scalar> right = piece3(w2 + w1, (o2 + w2 * al) - wd1, al, ah, w0, wd0);
-  const Scalar flat0_slope = Scalar(0) + w0;
-  const Scalar flat0_offset = Scalar(0) - wd0;
-  const Scalar flat0_root = -flat0_offset / flat0_slope;
-
+  const Scalar u2 = -o2 / w2;
   const Scalar m2 = std::min(std::max(u2, vl), vh);
   m[2] = m2;
-  // G_1' as shift_and_add lays it out: [left, flat, right] less the far
-  // branch when m_2 was clamped.
-  const bool low2 = u2 < vl;
-  const bool high2 = u2 > vh;
-  const Piece3<Scalar>* piece[3];
-  Scalar start[3];
-  int count = 0;
-  if (!low2) {
-    piece[count] = &left;
-    start[count++] = -kInf;  // -inf - ah
-  }
-  piece[count] = &flat;
-  start[count] = (count == 0) ? -kInf : m2 - ah;
-  ++count;
-  if (!high2) {
-    piece[count] = &right;
-    start[count++] = m2 - al;  // -inf <= m2
-  }
-  // argmin(G_1').
+  // G_1' as shift_and_add lays it out: pieces [left, flat, right] with starts
+  // [-inf, m2 - ah, m2 - al], less the far branch when m_2 was clamped (then
+  // the flat piece starts at -inf when it comes first).
+  const bool has_left = !(u2 < vl);
+  const bool has_right = !(u2 > vh);
+  const Scalar side_slope = w2 + w1;
+  const Scalar left_offset = (o2 + w2 * ah) - wd1;
+  const Scalar flat_slope = Scalar(0) + w1;
+  const Scalar flat_offset = Scalar(0) - wd1;
+  const Scalar right_offset = (o2 + w2 * al) - wd1;
+  const Scalar left_end = m2 - ah;   // the flat piece's start after a left piece
+  const Scalar right_start = m2 - al;
+  const Scalar flat_start = has_left ? left_end : -kInf;
+  // argmin(G_1'): the first piece whose half-derivative is >= 0 at its end
+  // (the last piece has no end and is never tested).
   Scalar u1;
   {
-    int i = 0;
+    Scalar slope = flat_slope;
+    Scalar offset = flat_offset;
+    Scalar start = flat_start;
     Scalar end = kInf;
-    for (; i + 1 < count; ++i) {
-      end = start[i + 1];
-      if (piece[i]->slope * end + piece[i]->offset >= Scalar(0)) break;
+    if (has_left && side_slope * left_end + left_offset >= Scalar(0)) {
+      slope = side_slope;
+      offset = left_offset;
+      start = -kInf;
+      end = left_end;
+    } else if (has_right) {
+      if (flat_slope * right_start + flat_offset >= Scalar(0)) {
+        end = right_start;
+      } else {
+        slope = side_slope;
+        offset = right_offset;
+        start = right_start;
+      }
     }
-    if (i + 1 == count) end = kInf;
-    u1 = std::min(std::max(piece[i]->root, start[i]), end);
+    u1 = std::min(std::max(-offset / slope, start), end);
   }
   const Scalar m1 = std::min(std::max(u1, vl), vh);
   m[1] = m1;
-  // argmin(G_0') as argmin_shifted scans it.
+  // G_1' in arrays, for the scan of G_0'.
+  Scalar piece_slope[3];
+  Scalar piece_offset[3];
+  Scalar piece_start[3];
+  int count = 0;
+  if (has_left) {
+    piece_slope[0] = side_slope;
+    piece_offset[0] = left_offset;
+    piece_start[0] = -kInf;
+    count = 1;
+  }
+  piece_slope[count] = flat_slope;
+  piece_offset[count] = flat_offset;
+  piece_start[count] = flat_start;
+  ++count;
+  if (has_right) {
+    piece_slope[count] = side_slope;
+    piece_offset[count] = right_offset;
+    piece_start[count] = right_start;
+    ++count;
+  }
+  // argmin(G_0') as argmin_shifted scans it: the pending piece (generated,
+  // its end not yet known) is tested once the next piece's start is known.
   Scalar pending_start = Scalar(0);
   Scalar pending_slope = Scalar(1);
   Scalar pending_offset = Scalar(0);
-  Scalar pending_root = Scalar(0);
   bool pending = false;
-  const auto ends_at = [&](Scalar end) noexcept {
-    return pending && pending_slope * end + pending_offset >= Scalar(0);
+  Scalar end = kInf;
+  const auto ends_at = [&](Scalar next_start) noexcept {
+    end = next_start;
+    return pending && pending_slope * next_start + pending_offset >= Scalar(0);
   };
-  const auto root_in = [&](Scalar end) noexcept { return std::min(std::max(pending_root, pending_start), end); };
-  int i = 0;
-  Scalar u0 = Scalar(0);
-  bool found = false;
-  if (!(u1 < vl)) {
-    for (; i < count && start[i] < m1; ++i) {
-      const Scalar next_start = start[i] - ah;
-      if (ends_at(next_start)) {
-        u0 = root_in(next_start);
-        found = true;
-        break;
+  const auto scan = [&]() noexcept {
+    int i = 0;
+    if (!(u1 < vl)) {
+      for (; i < count && piece_start[i] < m1; ++i) {
+        const Scalar next_start = piece_start[i] - ah;
+        if (ends_at(next_start)) return;
+        pending_start = next_start;
+        pending_slope = piece_slope[i] + w0;
+        pending_offset = (piece_offset[i] + piece_slope[i] * ah) - wd0;
+        pending = true;
       }
+    }
+    {
+      const Scalar next_start = pending ? m1 - ah : -kInf;
+      if (ends_at(next_start)) return;
       pending_start = next_start;
-      pending_slope = piece[i]->slope0;
-      pending_offset = piece[i]->offset_left;
-      pending_root = piece[i]->root_left;
+      pending_slope = Scalar(0) + w0;
+      pending_offset = Scalar(0) - wd0;
       pending = true;
     }
-  }
-  if (!found) {
-    const Scalar next_start = pending ? m1 - ah : -kInf;
-    if (ends_at(next_start)) {
-      u0 = root_in(next_start);
-      found = true;
-    } else {
-      pending_start = next_start;
-      pending_slope = flat0_slope;
-      pending_offset = flat0_offset;
-      pending_root = flat0_root;
-      pending = true;
-    }
-  }
-  if (!found && !(u1 > vh)) {
-    i = (i > 0) ? i - 1 : 0;
-    while (i + 1 < count && start[i + 1] <= m1) ++i;
-    for (; i < count; ++i) {
-      const Scalar next_start = (start[i] <= m1) ? m1 - al : start[i] - al;
-      if (ends_at(next_start)) {
-        u0 = root_in(next_start);
-        found = true;
-        break;
+    if (!(u1 > vh)) {
+      i = (i > 0) ? i - 1 : 0;
+      while (i + 1 < count && piece_start[i + 1] <= m1) ++i;
+      for (; i < count; ++i) {
+        const Scalar next_start = (piece_start[i] <= m1) ? m1 - al : piece_start[i] - al;
+        if (ends_at(next_start)) return;
+        pending_start = next_start;
+        pending_slope = piece_slope[i] + w0;
+        pending_offset = (piece_offset[i] + piece_slope[i] * al) - wd0;
       }
-      pending_start = next_start;
-      pending_slope = piece[i]->slope0;
-      pending_offset = piece[i]->offset_right;
-      pending_root = piece[i]->root_right;
     }
-  }
-  if (!found) u0 = root_in(kInf);
+    end = kInf;
+  };
+  scan();
+  const Scalar u0 = std::min(std::max(-pending_offset / pending_slope, pending_start), end);
   m[0] = std::min(std::max(u0, vl), vh);
 }
 
