@@ -453,6 +453,165 @@ TEST(PredictStop, AcceptedCandidateBrakesInsideLimitsFloat) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// predict_stop_step: eq. (3) in per-sample units (the form the filter runs), against the same
+// kind of oracles, written in per-sample units: L by brute force, phi_hat by summing the
+// predicted steps, and the braking path step by step (all long double, exact T^2 a).
+
+//! The predicted steps s_0 = u, s_j = u + T^2 a_up + (j-1) T^2 a_dn (the matrix form times T).
+template <typename S>
+LD predicted_step(S u, S t, S amin, S amax, long j) {
+  const Accelerations a = paper_accelerations(u, amin, amax);
+  const LD t2 = ld(t) * ld(t);
+  return j == 0 ? ld(u) : ld(u) + t2 * a.up + static_cast<LD>(j - 1) * t2 * a.dn;
+}
+
+//! Brute-force L = min { l >= 0 : u s_l <= 0 } (signs compared, nothing underflows).
+template <typename S>
+long oracle_horizon_step(S u, S t, S amin, S amax) {
+  if (u == S(0)) return 0;
+  for (long l = 1; l <= 100'000'000L; ++l) {
+    const LD w = predicted_step(u, t, amin, amax, l);
+    if (u > S(0) ? w <= 0.0L : w >= 0.0L) return l;
+  }
+  return -1;
+}
+
+//! phi_hat for horizon L: phi + s_0 + ... + s_{L-1}.
+template <typename S>
+LD oracle_stop_step(S phi, S u, S t, S amin, S amax, long horizon) {
+  LD x = ld(phi);
+  for (long j = 0; j < horizon; ++j) x += predicted_step(u, t, amin, amax, j);
+  return x;
+}
+
+template <typename S>
+arms::StopRates<S> rates_for(S u, const Rates<S>& r) {
+  return u > S(0) ? arms::StopRates<S>::of(r.t, r.amax, r.amin) : arms::StopRates<S>::of(r.t, r.amin, r.amax);
+}
+
+//! L and phi_hat of predict_stop_step against the oracles (off by one only where the exact s_L
+//! is within the rounding window of its terms), and against predict_stop run on v = u / T.
+template <typename S>
+void run_random_step_horizons(std::uint64_t salt, long count) {
+  Rng rng(salt);
+  long ambiguous = 0;
+  long differs_from_v_form = 0;
+  double worst_ulps = 0.0;
+  for (long i = 0; i < count; ++i) {
+    Rates<S> r = random_rates<S>(rng, 0.1, 1e4);
+    if (rng.coin(0.1)) r = {S(0.0005), S(-200), S(200)};  // the ARMS setting
+    const S a_dn_mag = std::min(-r.amin, r.amax);
+    const double ucap = 2e4 * static_cast<double>(r.t * r.t * a_dn_mag);
+    S u = static_cast<S>(rng.log_uniform(1e-12, 1.0) * ucap);
+    if (rng.coin()) u = -u;
+    if (rng.coin(0.02)) u = S(0);
+    const S phi = static_cast<S>(rng.uniform(-3.0, 3.0));
+    const arms::StopPrediction<S> p = arms::predict_stop_step(phi, u, rates_for(u, r));
+    const long oracle = oracle_horizon_step(u, r.t, r.amin, r.amax);
+    ASSERT_GE(oracle, 0);
+    ASSERT_EQ(p.horizon, std::floor(p.horizon));
+    const long got = static_cast<long>(p.horizon);
+    SCOPED_TRACE(::testing::Message() << "u = " << u << ", T = " << r.t << ", amin = " << r.amin << ", amax = "
+                                      << r.amax << ", L = " << got << ", brute force " << oracle);
+    if (u == S(0)) {
+      ASSERT_EQ(got, 0);
+      ASSERT_EQ(p.stop_angle, phi);
+      continue;
+    }
+    ASSERT_GE(got, 2);
+    const Accelerations a = paper_accelerations(u, r.amin, r.amax);
+    const LD t2 = ld(r.t) * ld(r.t);
+    if (got != oracle) {
+      const long lo = std::min(got, oracle);
+      const LD window = 8.0L * eps<S>() * (std::fabs(ld(u)) + t2 * std::fabs(a.up) + static_cast<LD>(lo) * t2 * std::fabs(a.dn));
+      ASSERT_EQ(std::labs(got - oracle), 1);
+      ASSERT_LE(std::fabs(predicted_step(u, r.t, r.amin, r.amax, lo)), window);
+      ++ambiguous;
+    }
+    const LD l = static_cast<LD>(got);
+    const LD scale = std::fabs(ld(phi)) + l * std::fabs(ld(u)) + l * t2 * std::fabs(a.up) + l * l * t2 * std::fabs(a.dn) / 2.0L;
+    const LD err = std::fabs(ld(p.stop_angle) - oracle_stop_step(phi, u, r.t, r.amin, r.amax, got));
+    ASSERT_LE(err, 8.0L * eps<S>() * scale) << "phi_hat = " << p.stop_angle;
+    worst_ulps = std::max(worst_ulps, static_cast<double>(err / (eps<S>() * scale)));
+    // The velocity form of eq. (3) on v = u / T: the same L unless one of them is in the window.
+    const arms::StopPrediction<S> q = arms::predict_stop(phi, u / r.t, r.t, r.amin, r.amax);
+    if (q.horizon != p.horizon) ++differs_from_v_form;
+  }
+  std::printf("[ stats    ] per-sample form (%s): %ld instances, %ld off by one inside the rounding window, %ld with "
+              "another L than the velocity form, worst phi_hat error %.2f ulps of the term scale\n",
+              std::is_same_v<S, float> ? "float" : "double", count, ambiguous, differs_from_v_form, worst_ulps);
+  EXPECT_LE(differs_from_v_form, count / 20);
+}
+
+TEST(PredictStopStep, HorizonAndStopAngleMatchOracleDouble) {
+  run_random_step_horizons<double>(111, arms::test::scaled(100000));
+}
+
+TEST(PredictStopStep, HorizonAndStopAngleMatchOracleFloat) {
+  run_random_step_horizons<float>(112, arms::test::scaled(50000));
+}
+
+// The safety lemma of the file comment in per-sample units: an accepted candidate (phi and
+// phi_hat inside the limits) brakes inside the limits along the exact braking path, and that
+// path stops at least one step u short of phi_hat (to the closed form's rounding). Half of the
+// candidates are placed so that the exact phi_hat lands within a few ulps of the limit.
+template <typename S>
+void run_step_safety_lemma(std::uint64_t salt, long count, LD tol_ulps) {
+  Rng rng(salt);
+  long accepted = 0;
+  long near_boundary = 0;
+  for (long i = 0; i < count; ++i) {
+    const Rates<S> r = random_rates<S>(rng, 1.0, 1e4);
+    const S theta_min = static_cast<S>(rng.uniform(-3.0, 0.5));
+    const S theta_max = static_cast<S>(ld(theta_min) + rng.log_uniform(1e-3, 6.0));
+    const S a_dn_mag = std::min(-r.amin, r.amax);
+    S u = static_cast<S>(rng.log_uniform(1e-6, 3e3) * static_cast<double>(r.t * r.t * a_dn_mag));
+    if (rng.coin()) u = -u;
+    const bool adversarial = rng.coin();
+    S phi;
+    if (adversarial) {
+      const LD travel = oracle_stop_step(S(0), u, r.t, r.amin, r.amax, oracle_horizon_step(u, r.t, r.amin, r.amax));
+      phi = nudge_magnitude(static_cast<S>((u > S(0) ? ld(theta_max) : ld(theta_min)) - travel), rng.integer(-3, 3));
+    } else {
+      phi = static_cast<S>(rng.uniform(static_cast<double>(theta_min), static_cast<double>(theta_max)));
+    }
+    if (!(phi >= theta_min && phi <= theta_max)) continue;
+    const arms::StopPrediction<S> p = arms::predict_stop_step(phi, u, rates_for(u, r));
+    if (!(p.stop_angle >= theta_min && p.stop_angle <= theta_max)) continue;
+    ++accepted;
+    if (adversarial) ++near_boundary;
+    // The exact braking path from phi with last step u: steps |u| - A, |u| - 2A, ... while positive.
+    const LD brake = ld(r.t) * ld(r.t) * (u > S(0) ? -ld(r.amin) : ld(r.amax));
+    const LD sign = u > S(0) ? 1.0L : -1.0L;
+    LD far_end = ld(phi);
+    for (LD s = std::fabs(ld(u)) - brake; s > 0; s -= brake) far_end += sign * s;
+    const LD scale = std::max({std::fabs(ld(theta_min)), std::fabs(ld(theta_max)), 1e-3L});
+    const LD excursion = std::max(far_end - ld(theta_max), ld(theta_min) - far_end);
+    ASSERT_LE(excursion, tol_ulps * eps<S>() * scale)
+        << "phi = " << phi << ", u = " << u << ", T = " << r.t << ", amin = " << r.amin << ", amax = " << r.amax
+        << ", limits [" << theta_min << ", " << theta_max << "], phi_hat = " << p.stop_angle;
+    const Accelerations a = paper_accelerations(u, r.amin, r.amax);
+    const LD l = static_cast<LD>(p.horizon);
+    const LD t2 = ld(r.t) * ld(r.t);
+    const LD tol_phi = 8.0L * eps<S>() *
+                       (std::fabs(ld(phi)) + l * std::fabs(ld(u)) + l * t2 * std::fabs(a.up) + l * l * t2 * std::fabs(a.dn) / 2.0L);
+    ASSERT_GE(sign * (ld(p.stop_angle) - ld(u) - far_end), -tol_phi) << "phi = " << phi << ", u = " << u;
+  }
+  std::printf("[ stats    ] per-sample safety lemma (%s): %ld accepted of %ld (%ld placed at the limit)\n",
+              std::is_same_v<S, float> ? "float" : "double", accepted, count, near_boundary);
+  EXPECT_GE(accepted, count / 4);
+  EXPECT_GE(near_boundary, count / 8);
+}
+
+TEST(PredictStopStep, AcceptedCandidateBrakesInsideLimitsDouble) {
+  run_step_safety_lemma<double>(113, arms::test::scaled(100000), 4.0L);
+}
+
+TEST(PredictStopStep, AcceptedCandidateBrakesInsideLimitsFloat) {
+  run_step_safety_lemma<float>(114, arms::test::scaled(30000), 4.0L);
+}
+
+// ---------------------------------------------------------------------------------------------
 // brake_step
 
 template <typename S>

@@ -308,7 +308,7 @@ void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weigh
 //! sample's reference to the next.
 //! Bounded work: 3 divisions, at most 2 + 4 piece tests.
 template <typename Scalar>
-void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight, Scalar vl, Scalar vh, Scalar al,
+[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight, Scalar vl, Scalar vh, Scalar al,
                Scalar ah, std::array<Scalar, 3>& m) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Scalar w0 = weight[0];

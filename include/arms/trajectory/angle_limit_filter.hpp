@@ -4,21 +4,33 @@
 //! (paper eq. (3)).
 //!
 //! ## Why (I1) holds: a proof sketch
-//! Write nu_k = (theta_ref[k] - theta_ref[k-1]) / T and call a state
-//! (theta, nu) *safe* when theta is inside [theta_min, theta_max] and the
-//! braking path from it, nu_{j+1} = max(0, nu_j - T |amin|) for nu > 0 (mirror
-//! for nu < 0), stops inside the limits. Its stop angle is
-//! S(theta, nu) = theta + T sum_{i>=1} max(0, nu - i T |amin|).
+//! Work in per-sample units, as the filter does: the step u = phi_ref[k] -
+//! theta_ref[k-1] (= T v for the velocity v of eq. (3)), A = T^2 |amin| and
+//! B = T^2 amax. Call a state (theta, p), p the last step, *safe* when theta
+//! is inside [theta_min, theta_max] and the braking path from it, the steps
+//! p - A, p - 2A, ... while positive for p > 0 (mirror with B for p < 0),
+//! stops inside the limits. Its stop angle is
+//! S(theta, p) = theta + sum_{i>=1} max(0, p - i A).
 //!
-//! *Accepted samples are safe.* For v = (phi - theta_ref[k-1]) / T > 0 the
-//! prediction is phi_hat = phi + T [ v + sum_{i=1}^{L-1} (v + T amax - (i-1) T |amin|) ]
-//! (the spec's closed form, regrouped). Every term of that sum is > 0 because
-//! L is the *first* l with v + T amax - (l-1) T |amin| <= 0. Term i of the
-//! braking path, v - i T |amin|, is smaller than term i of the prediction (by
-//! T (amax + |amin|) > 0), and the braking path's positive terms have
-//! i < v / (T |amin|) <= L - 1. So S(phi, v) <= phi_hat - T v < phi_hat <= theta_max,
-//! and phi <= phi_hat. The lower limit holds since phi > theta_ref[k-1].
-//! v < 0 is the mirror image; v = 0 is trivially safe.
+//! *The prediction in per-sample units.* Eq. (3)'s L and phi_hat, with v = u / T
+//! and T > 0, are, exactly,
+//!
+//!     L = min { l >= 0 : u (u + T^2 a_up + (l-1) T^2 a_dn) <= 0 },
+//!     phi_hat = phi + L u + (L-1) T^2 a_up + T^2 a_dn (L-1)(L-2)/2
+//!
+//! (the condition is the velocity condition times T, the closed form eq. (3)'s
+//! with T v = u): predict_stop_step. The filter evaluates this form, which
+//! needs no division by T; predict_stop keeps the velocity form of the paper.
+//!
+//! *Accepted samples are safe.* For u > 0 the prediction is
+//! phi_hat = phi + u + sum_{i=1}^{L-1} (u + B - (i-1) A) (the closed form,
+//! regrouped). Every term of that sum is > 0 because L is the *first* l with
+//! u + B - (l-1) A <= 0. Term i of the braking path from (phi, u), u - i A, is
+//! smaller than term i of the prediction (by A + B > 0), and the braking path's
+//! positive terms have i < u / A <= L - 1. So
+//! S(phi, u) <= phi_hat - u < phi_hat <= theta_max, and phi <= phi_hat. The
+//! lower limit holds since phi > theta_ref[k-1]. u < 0 is the mirror image;
+//! u = 0 is trivially safe.
 //!
 //! *The second branch keeps safety.* The paper's braking branch applies
 //! a = sat(-nu_{k-1} / T) at the acceleration limits, i.e. exactly the first
@@ -47,15 +59,18 @@
 //! limit, so its velocity lies between 0 and the previous one; a clamped
 //! candidate lies between the two.
 //!
-//! *Rounding.* The margin T v that the prediction keeps over the braking path
-//! is far larger than the rounding of one accepted sample. The braking path
+//! *Rounding.* The margin u that the prediction keeps over the braking path
+//! is far larger than the rounding of one accepted sample: phi_hat is formed
+//! from u itself (one rounding, the difference), the constants T^2 a (one
+//! rounding each) and exact small integers, to a few ulps of its terms. The braking path
 //! itself is rounded so that it is never weaker than the exact one
 //! (brake_step), because a rounding bias there would add up over the L
 //! samples of a stop. The tests state the tolerances they check.
 //!
 //! ## Bounded work per call
-//! No loop. predict_stop: 2 divisions, 1 ceil and at most 3 evaluations of the
-//! stop condition (the closed form and its +-1 check). An accepted sample adds
+//! No loop. predict_stop_step: no division (the reciprocal of T^2 |a_dn| is
+//! formed at construction), 1 ceil and at most 3 evaluations of the stop
+//! condition (the closed form and its +-1 check). An accepted sample adds
 //! 2 comparisons; a braking one adds brake_step (1 division, at most one
 //! nextafter) and at most one largest_safe_step (1 square root, 1 floor, 1
 //! division, 2 checks of m), braking.hpp. Counted per composed step by
@@ -126,6 +141,60 @@ template <typename Scalar>
   return out;
 }
 
+//! The per-sample constants of the stop prediction for one direction of
+//! motion, in position units (the filter forms them once, at construction).
+template <typename Scalar>
+struct StopRates {
+  Scalar up = Scalar(1);        ///< T^2 a_up, rad: the accelerating sample the prediction adds
+  Scalar down = Scalar(-1);     ///< T^2 a_dn, rad: the braking per sample (sign opposite to up)
+  Scalar inverse = Scalar(1);   ///< 1 / (-down), 1/rad
+
+  //! The rates of an upward motion (a_up = amax, a_dn = amin) or, mirrored, a downward one.
+  [[nodiscard]] static StopRates of(Scalar period, Scalar a_up, Scalar a_dn) noexcept {
+    const Scalar t2 = period * period;
+    return {t2 * a_up, t2 * a_dn, Scalar(1) / (-(t2 * a_dn))};
+  }
+};
+
+//! predict_stop in per-sample units: the same L and phi_hat for the step
+//! u = phi_ref[k] - theta_ref[k-1] (rad) instead of the velocity v = u / T,
+//! with `rates` those of u's direction (StopRates::of, a_up and a_dn as for
+//! the sign of u). Multiplying eq. (3)'s condition and closed form by T
+//! (T > 0) gives, exactly,
+//!
+//!     L = min { l >= 0 : u (u + T^2 a_up + (l-1) T^2 a_dn) <= 0 },
+//!     phi_hat = phi + L u + (L-1) T^2 a_up + T^2 a_dn (L-1)(L-2)/2,
+//!
+//! so no division by T is needed: L = 1 + ceil((u + T^2 a_up) / (-T^2 a_dn))
+//! is formed with the reciprocal, then checked at the result and at one less:
+//! the reciprocal and the product add about one ulp of relative error, so the
+//! estimate is off by at most one while the ratio is below 2^(digits - 3);
+//! the validated magnitudes keep it below 1 / (8 eps) (|u| <= 2 R, braking.hpp).
+template <typename Scalar>
+[[nodiscard]] StopPrediction<Scalar> predict_stop_step(Scalar phi, Scalar u, const StopRates<Scalar>& rates) noexcept {
+  StopPrediction<Scalar> out;
+  if (arms::detail::exactly_equal(u, Scalar(0))) {
+    out.stop_angle = phi;
+    return out;
+  }
+  // u (u + T^2 a_up + (l-1) T^2 a_dn) <= 0, evaluated by sign (the product can underflow).
+  const Scalar start = u + rates.up;
+  const auto stops_by = [&](Scalar l) noexcept {
+    const Scalar w = start + (l - Scalar(1)) * rates.down;
+    return u > Scalar(0) ? w <= Scalar(0) : w >= Scalar(0);
+  };
+  Scalar l = Scalar(1) + std::ceil(start * rates.inverse);
+  l = std::max(l, Scalar(2));  // l = 0 and l = 1 never satisfy the condition for u != 0
+  if (!stops_by(l)) {
+    l += Scalar(1);
+  } else if (l > Scalar(2) && stops_by(l - Scalar(1))) {
+    l -= Scalar(1);
+  }
+  out.horizon = l;
+  out.stop_angle = phi + l * u + (l - Scalar(1)) * rates.up + rates.down * ((l - Scalar(1)) * (l - Scalar(2)) / Scalar(2));
+  return out;
+}
+
 //! What the filter did with one sample.
 template <typename Scalar>
 struct AngleFilterResult {
@@ -150,6 +219,8 @@ class AngleLimitFilter {
         acceleration_min_(limits.acceleration_min),
         acceleration_max_(limits.acceleration_max),
         period_(period),
+        rates_up_(StopRates<Scalar>::of(period, limits.acceleration_max, limits.acceleration_min)),
+        rates_down_(StopRates<Scalar>::of(period, limits.acceleration_min, limits.acceleration_max)),
         brake_up_(BrakeRate<Scalar>::of(-(period * period * limits.acceleration_min))),
         brake_down_(BrakeRate<Scalar>::of(period * period * limits.acceleration_max)) {}
 
@@ -159,8 +230,8 @@ class AngleLimitFilter {
   //! @param ref2 theta_ref[k-2], rad
   [[nodiscard]] AngleFilterResult<Scalar> filter(Scalar phi_ref, Scalar ref1, Scalar ref2) const noexcept {
     AngleFilterResult<Scalar> out;
-    const Scalar v = (phi_ref - ref1) / period_;
-    out.prediction = predict_stop(phi_ref, v, period_, acceleration_min_, acceleration_max_);
+    const Scalar u = phi_ref - ref1;
+    out.prediction = predict_stop_step(phi_ref, u, u > Scalar(0) ? rates_up_ : rates_down_);
     // Outside the limits only motion back is accepted (see the file comment).
     const Scalar lo = std::min(angle_min_, ref1);
     const Scalar hi = std::max(angle_max_, ref1);
@@ -170,7 +241,6 @@ class AngleLimitFilter {
       out.braking = true;
       const Scalar braked = brake_step(ref1, ref2, period_, acceleration_min_, acceleration_max_);
       out.theta_ref = braked;
-      const Scalar u = phi_ref - ref1;
       using std::fabs;
       if (u > Scalar(0) && out.prediction.stop_angle > hi) {  // towards the upper bound
         const Scalar safe = ref1 + std::min(u, largest_safe_step(hi - ref1, brake_up_, fabs(ref1) + fabs(hi)));
@@ -189,6 +259,8 @@ class AngleLimitFilter {
   Scalar acceleration_min_ = Scalar(-1);
   Scalar acceleration_max_ = Scalar(1);
   Scalar period_ = Scalar(1);
+  StopRates<Scalar> rates_up_{};    // of an upward step: a_up = amax, a_dn = amin
+  StopRates<Scalar> rates_down_{Scalar(-1), Scalar(1), Scalar(-1)};  // of a downward step: a_up = amin, a_dn = amax
   BrakeRate<Scalar> brake_up_{};    // A = T^2 |amin|: braking an upward motion
   BrakeRate<Scalar> brake_down_{};  // B = T^2 amax: braking a downward motion
 };
