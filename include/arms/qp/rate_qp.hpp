@@ -361,27 +361,19 @@ template <typename Scalar>
   }
   const Scalar m1 = std::min(std::max(u1, vl), vh);
   m[1] = m1;
-  // G_1' in arrays, for the scan of G_0'.
-  Scalar piece_slope[3];
-  Scalar piece_offset[3];
-  Scalar piece_start[3];
-  int count = 0;
-  if (has_left) {
-    piece_slope[0] = side_slope;
-    piece_offset[0] = left_offset;
-    piece_start[0] = -kInf;
-    count = 1;
-  }
-  piece_slope[count] = flat_slope;
-  piece_offset[count] = flat_offset;
-  piece_start[count] = flat_start;
-  ++count;
-  if (has_right) {
-    piece_slope[count] = side_slope;
-    piece_offset[count] = right_offset;
-    piece_start[count] = right_start;
-    ++count;
-  }
+  // G_1' as three pieces P0, P1, P2 with starts -inf, s1, s2. When m_2 was
+  // clamped G_1' has two pieces, and P2 is a phantom that starts at +inf: the
+  // scan below never generates it on the left (+inf < m1 fails), and on the
+  // right the pending piece is tested at +inf - al = +inf, which every piece
+  // passes (slopes > 0), so the scan ends exactly where the two-piece scan
+  // ends, with root_in(+inf).
+  const bool three = has_left && has_right;
+  const Scalar p0_slope = has_left ? side_slope : flat_slope;
+  const Scalar p0_offset = has_left ? left_offset : flat_offset;
+  const Scalar p1_slope = has_left ? flat_slope : side_slope;
+  const Scalar p1_offset = has_left ? flat_offset : right_offset;
+  const Scalar s1 = has_left ? left_end : right_start;
+  const Scalar s2 = three ? right_start : kInf;
   // argmin(G_0') as argmin_shifted scans it: the pending piece (generated,
   // its end not yet known) is tested once the next piece's start is known.
   Scalar pending_start = Scalar(0);
@@ -393,40 +385,66 @@ template <typename Scalar>
     end = next_start;
     return pending && pending_slope * next_start + pending_offset >= Scalar(0);
   };
-  const auto scan = [&]() noexcept {
-    int i = 0;
+  // The left branch of G_1' shifted by -ah, piece (slope, offset) from `start`.
+  const auto left_piece = [&](Scalar start, Scalar slope, Scalar offset) noexcept {
+    pending_start = start;
+    pending_slope = slope + w0;
+    pending_offset = (offset + slope * ah) - wd0;
+    pending = true;
+  };
+  const auto right_piece = [&](Scalar start, Scalar slope, Scalar offset) noexcept {
+    pending_start = start;
+    pending_slope = slope + w0;
+    pending_offset = (offset + slope * al) - wd0;
+  };
+  do {  // one pass; `break` ends the scan at the piece that holds the minimiser
+    int left = 0;  // pieces of G_1' generated on the left (those with start < m1)
     if (!(u1 < vl)) {
-      for (; i < count && piece_start[i] < m1; ++i) {
-        const Scalar next_start = piece_start[i] - ah;
-        if (ends_at(next_start)) return;
-        pending_start = next_start;
-        pending_slope = piece_slope[i] + w0;
-        pending_offset = (piece_offset[i] + piece_slope[i] * ah) - wd0;
-        pending = true;
+      // P0 starts at -inf < m1; its shifted start -inf - ah is -inf, and nothing is pending yet.
+      left_piece(-kInf, p0_slope, p0_offset);
+      left = 1;
+      if (s1 < m1) {
+        if (ends_at(s1 - ah)) break;
+        left_piece(s1 - ah, p1_slope, p1_offset);
+        left = 2;
+        if (s2 < m1) {
+          if (ends_at(s2 - ah)) break;
+          left_piece(s2 - ah, side_slope, right_offset);
+          left = 3;
+        }
       }
     }
     {
       const Scalar next_start = pending ? m1 - ah : -kInf;
-      if (ends_at(next_start)) return;
+      if (ends_at(next_start)) break;
       pending_start = next_start;
       pending_slope = Scalar(0) + w0;
       pending_offset = Scalar(0) - wd0;
       pending = true;
     }
     if (!(u1 > vh)) {
-      i = (i > 0) ? i - 1 : 0;
-      while (i + 1 < count && piece_start[i + 1] <= m1) ++i;
-      for (; i < count; ++i) {
-        const Scalar next_start = (piece_start[i] <= m1) ? m1 - al : piece_start[i] - al;
-        if (ends_at(next_start)) return;
-        pending_start = next_start;
-        pending_slope = piece_slope[i] + w0;
-        pending_offset = (piece_offset[i] + piece_slope[i] * al) - wd0;
+      // The piece that contains m1: the last one whose start is <= m1.
+      int i = (left > 0) ? left - 1 : 0;
+      if (i == 0 && s1 <= m1) i = 1;
+      if (i == 1 && s2 <= m1) i = 2;
+      if (i == 0) {
+        const Scalar next_start = m1 - al;  // P0 starts at -inf <= m1
+        if (ends_at(next_start)) break;
+        right_piece(next_start, p0_slope, p0_offset);
+      }
+      if (i <= 1) {
+        const Scalar next_start = (s1 <= m1) ? m1 - al : s1 - al;
+        if (ends_at(next_start)) break;
+        right_piece(next_start, p1_slope, p1_offset);
+      }
+      {
+        const Scalar next_start = (s2 <= m1) ? m1 - al : s2 - al;
+        if (ends_at(next_start)) break;
+        right_piece(next_start, side_slope, right_offset);
       }
     }
     end = kInf;
-  };
-  scan();
+  } while (false);
   const Scalar u0 = std::min(std::max(-pending_offset / pending_slope, pending_start), end);
   m[0] = std::min(std::max(u0, vl), vh);
 }
