@@ -523,13 +523,15 @@ void run_random_step_horizons(std::uint64_t salt, long count) {
     const LD t2 = ld(r.t) * ld(r.t);
     if (got != oracle) {
       const long lo = std::min(got, oracle);
-      const LD window = 8.0L * eps<S>() * (std::fabs(ld(u)) + t2 * std::fabs(a.up) + static_cast<LD>(lo) * t2 * std::fabs(a.dn));
+      const LD window =
+          8.0L * eps<S>() * (std::fabs(ld(u)) + t2 * std::fabs(a.up) + static_cast<LD>(lo) * t2 * std::fabs(a.dn));
       ASSERT_EQ(std::labs(got - oracle), 1);
       ASSERT_LE(std::fabs(predicted_step(u, r.t, r.amin, r.amax, lo)), window);
       ++ambiguous;
     }
     const LD l = static_cast<LD>(got);
-    const LD scale = std::fabs(ld(phi)) + l * std::fabs(ld(u)) + l * t2 * std::fabs(a.up) + l * l * t2 * std::fabs(a.dn) / 2.0L;
+    const LD scale =
+        std::fabs(ld(phi)) + l * std::fabs(ld(u)) + l * t2 * std::fabs(a.up) + l * l * t2 * std::fabs(a.dn) / 2.0L;
     const LD err = std::fabs(ld(p.stop_angle) - oracle_stop_step(phi, u, r.t, r.amin, r.amax, got));
     ASSERT_LE(err, 8.0L * eps<S>() * scale) << "phi_hat = " << p.stop_angle;
     worst_ulps = std::max(worst_ulps, static_cast<double>(err / (eps<S>() * scale)));
@@ -593,8 +595,8 @@ void run_step_safety_lemma(std::uint64_t salt, long count, LD tol_ulps) {
     const Accelerations a = paper_accelerations(u, r.amin, r.amax);
     const LD l = static_cast<LD>(p.horizon);
     const LD t2 = ld(r.t) * ld(r.t);
-    const LD tol_phi = 8.0L * eps<S>() *
-                       (std::fabs(ld(phi)) + l * std::fabs(ld(u)) + l * t2 * std::fabs(a.up) + l * l * t2 * std::fabs(a.dn) / 2.0L);
+    const LD tol_phi = 8.0L * eps<S>() * (std::fabs(ld(phi)) + l * std::fabs(ld(u)) + l * t2 * std::fabs(a.up) +
+                                          l * l * t2 * std::fabs(a.dn) / 2.0L);
     ASSERT_GE(sign * (ld(p.stop_angle) - ld(u) - far_end), -tol_phi) << "phi = " << phi << ", u = " << u;
   }
   std::printf("[ stats    ] per-sample safety lemma (%s): %ld accepted of %ld (%ld placed at the limit)\n",

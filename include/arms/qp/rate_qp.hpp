@@ -43,11 +43,11 @@
 //!
 //! ## Bounded work per call (N = 3, the trajectory modifier's horizon)
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
-//! Otherwise: 11 divisions (every root the backward pass can need, formed
-//! before the minimisers that choose among them, detail::backward3), at most
-//! 2 + 4 piece tests (G_1' has at most 3 pieces, G_0' at most 5), and the
-//! forward pass of 3 clamps with 12 row checks. No loop runs more than 5
-//! times; nothing depends on the history. Counted per call on the realistic,
+//! Otherwise: 3 divisions (one per minimiser, after its piece is chosen,
+//! detail::backward3), at most 2 + 4 piece tests (G_1' has at most 3 pieces,
+//! G_0' at most 5), and the forward pass of 3 clamps with 12 row checks. The
+//! backward pass of N = 3 has no loop; no loop runs more than 3 times;
+//! nothing depends on the history. Counted per call on the realistic,
 //! busy and worst streams by benchmarks/bench_instructions.cpp (the README's
 //! instruction table).
 //!
@@ -305,11 +305,14 @@ void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weigh
 //! chosen piece's root -offset / slope is the quotient the general pass
 //! forms). m_2 and m_1 depend on the commands only, not on theta_ref[k-1],
 //! so only the scan of G_0' and its one division are on the path from one
-//! sample's reference to the next.
-//! Bounded work: 3 divisions, at most 2 + 4 piece tests.
+//! sample's reference to the next. Always inlined into solve(): as a call it
+//! spilled its pieces and the minimisers to memory (about 20 instructions of
+//! the hard path).
+//! Bounded work: 3 divisions, at most 2 + 4 piece tests, no loop.
 template <typename Scalar>
-[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight, Scalar vl, Scalar vh, Scalar al,
-               Scalar ah, std::array<Scalar, 3>& m) noexcept {
+[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
+                                             Scalar vl, Scalar vh, Scalar al, Scalar ah,
+                                             std::array<Scalar, 3>& m) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Scalar w0 = weight[0];
   const Scalar w1 = weight[1];
@@ -332,7 +335,7 @@ template <typename Scalar>
   const Scalar flat_slope = Scalar(0) + w1;
   const Scalar flat_offset = Scalar(0) - wd1;
   const Scalar right_offset = (o2 + w2 * al) - wd1;
-  const Scalar left_end = m2 - ah;   // the flat piece's start after a left piece
+  const Scalar left_end = m2 - ah;  // the flat piece's start after a left piece
   const Scalar right_start = m2 - al;
   const Scalar flat_start = has_left ? left_end : -kInf;
   // argmin(G_1'): the first piece whose half-derivative is >= 0 at its end
@@ -463,8 +466,8 @@ template <typename Scalar>
 //! @note Bounded work (the maximum per call, whatever the data): the fast
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
 //!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
-//!       2(N-1-h)+1 pieces with one division each (N = 3: the 11 divisions
-//!       of detail::backward3 instead), and the forward pass of N clamps. No
+//!       2(N-1-h)+1 pieces with one division each (N = 3: detail::backward3,
+//!       the same 3 divisions without loops), and the forward pass of N clamps. No
 //!       loop runs more than 2N - 1 times (see the file comment for N = 3).
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
@@ -519,7 +522,11 @@ template <typename Scalar, std::size_t N>
   const auto close = [](Scalar x, Scalar bound, Scalar scale) noexcept { return std::fabs(x - bound) <= scale; };
   const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
   const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
-  solution.status = RateQpStatus::kModified;
+  // The rows are collected in a local mask without branches: which rows
+  // hold varies from sample to sample, and a branch per row was mispredicted
+  // about once a sample on the worst stream.
+  RateQpStatus status = RateQpStatus::kModified;
+  std::uint32_t rows = 0;
   Scalar previous = p;
   Scalar phi_prev = problem.ref1;
   for (int h = 0; h < kN; ++h) {
@@ -532,21 +539,25 @@ template <typename Scalar, std::size_t N>
     if (!(lo <= hi)) {
       // Only from an invalid state (|p| far beyond the velocity limit):
       // decelerate as hard as the acceleration rows allow.
-      solution.status = RateQpStatus::kInfeasible;
+      status = RateQpStatus::kInfeasible;
       u = (previous > vh) ? lo_acc : hi_acc;
     } else {
       u = std::min(std::max(mh, lo), hi);
     }
     const Scalar a = u - previous;
     const Scalar a_scale = kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
-    if (close(u, vl, v_scale)) solution.active_rows |= row_bit(h, RowKind::kVelocityLower);
-    if (close(u, vh, v_scale)) solution.active_rows |= row_bit(h, RowKind::kVelocityUpper);
-    if (close(a, al, a_scale)) solution.active_rows |= row_bit(h, RowKind::kAccelerationLower);
-    if (close(a, ah, a_scale)) solution.active_rows |= row_bit(h, RowKind::kAccelerationUpper);
+    const auto bit = [](bool holds, int row, RowKind kind) noexcept {
+      return static_cast<std::uint32_t>(holds) << static_cast<unsigned>(4 * row + static_cast<int>(kind));
+    };
+    rows |= bit(close(u, vl, v_scale), h, RowKind::kVelocityLower) | bit(close(u, vh, v_scale), h, RowKind::kVelocityUpper) |
+            bit(close(a, al, a_scale), h, RowKind::kAccelerationLower) |
+            bit(close(a, ah, a_scale), h, RowKind::kAccelerationUpper);
     phi_prev = phi_prev + u;
     solution.phi[static_cast<std::size_t>(h)] = phi_prev;
     previous = u;
   }
+  solution.active_rows = rows;
+  solution.status = status;
   return solution;
 }
 

@@ -145,9 +145,9 @@ template <typename Scalar>
 //! motion, in position units (the filter forms them once, at construction).
 template <typename Scalar>
 struct StopRates {
-  Scalar up = Scalar(1);        ///< T^2 a_up, rad: the accelerating sample the prediction adds
-  Scalar down = Scalar(-1);     ///< T^2 a_dn, rad: the braking per sample (sign opposite to up)
-  Scalar inverse = Scalar(1);   ///< 1 / (-down), 1/rad
+  Scalar up = Scalar(1);       ///< T^2 a_up, rad: the accelerating sample the prediction adds
+  Scalar down = Scalar(-1);    ///< T^2 a_dn, rad: the braking per sample (sign opposite to up)
+  Scalar inverse = Scalar(1);  ///< 1 / (-down), 1/rad
 
   //! The rates of an upward motion (a_up = amax, a_dn = amin) or, mirrored, a downward one.
   [[nodiscard]] static StopRates of(Scalar period, Scalar a_up, Scalar a_dn) noexcept {
@@ -191,7 +191,8 @@ template <typename Scalar>
     l -= Scalar(1);
   }
   out.horizon = l;
-  out.stop_angle = phi + l * u + (l - Scalar(1)) * rates.up + rates.down * ((l - Scalar(1)) * (l - Scalar(2)) / Scalar(2));
+  out.stop_angle =
+      phi + l * u + (l - Scalar(1)) * rates.up + rates.down * ((l - Scalar(1)) * (l - Scalar(2)) / Scalar(2));
   return out;
 }
 
@@ -259,8 +260,9 @@ class AngleLimitFilter {
   Scalar acceleration_min_ = Scalar(-1);
   Scalar acceleration_max_ = Scalar(1);
   Scalar period_ = Scalar(1);
-  StopRates<Scalar> rates_up_{};    // of an upward step: a_up = amax, a_dn = amin
-  StopRates<Scalar> rates_down_{Scalar(-1), Scalar(1), Scalar(-1)};  // of a downward step: a_up = amin, a_dn = amax
+  // The stop-prediction rates of an upward step (a_up = amax, a_dn = amin) and a downward one.
+  StopRates<Scalar> rates_up_{};
+  StopRates<Scalar> rates_down_{Scalar(-1), Scalar(1), Scalar(-1)};
   BrakeRate<Scalar> brake_up_{};    // A = T^2 |amin|: braking an upward motion
   BrakeRate<Scalar> brake_down_{};  // B = T^2 amax: braking a downward motion
 };
