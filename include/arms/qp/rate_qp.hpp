@@ -43,11 +43,11 @@
 //!
 //! ## Bounded work per call (N = 3, the trajectory modifier's horizon)
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
-//! Otherwise: 11 divisions (every root the backward pass can need, formed
-//! before the minimisers that choose among them, detail::backward3), at most
-//! 2 + 4 piece tests (G_1' has at most 3 pieces, G_0' at most 5), and the
-//! forward pass of 3 clamps with 12 row checks. No loop runs more than 5
-//! times; nothing depends on the history. Counted per call on the realistic,
+//! Otherwise: 3 divisions (one per minimiser, after its piece is chosen,
+//! detail::backward3), at most 2 + 4 piece tests (G_1' has at most 3 pieces,
+//! G_0' at most 5), and the forward pass of 3 clamps with 12 row checks. The
+//! backward pass of N = 3 has no loop; no loop runs more than 3 times;
+//! nothing depends on the history. Counted per call on the realistic,
 //! busy and worst streams by benchmarks/bench_instructions.cpp (the README's
 //! instruction table).
 //!
@@ -293,155 +293,162 @@ void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weigh
   }
 }
 
-//! N = 3 with the divisions taken off the critical path. The slopes and
-//! offsets of every piece the backward pass can create depend on d and the
-//! weights only, never on the minimisers m_h (those only place the pieces'
-//! starts). So all of them, and their roots -offset / slope, are formed
-//! first, independently of one another (the CPU overlaps the 11 divisions),
-//! and the chain m_2 -> m_1 -> m_0 is left with comparisons and selects.
-//! Each piece, test and clamp is formed by the same floating-point
-//! operations, in the same order, as the general backward pass (argmin,
-//! shift_and_add, argmin_shifted): the result is the same bit for bit
-//! (checked against the general pass by the tests of qp/test_rate_qp.cpp).
-//! Bounded work: 11 divisions, at most 2 + 4 piece tests.
+//! N = 3, specialised: the same pieces, tests and clamps as the general
+//! backward pass (argmin, shift_and_add, argmin_shifted), formed by the same
+//! floating-point operations in the same order, so the result is the same
+//! bit for bit (checked against the general pass by the tests of
+//! qp/test_rate_qp.cpp). What differs is only the bookkeeping: G_2' has one
+//! piece, so G_1' is one of three layouts ([left, flat, right] less the far
+//! branch when m_2 was clamped) and its minimiser is chosen by at most two
+//! tests; G_0' is scanned as it is generated, without being stored. Each
+//! minimiser divides once, after its piece is chosen: 3 divisions in all (the
+//! chosen piece's root -offset / slope is the quotient the general pass
+//! forms). m_2 and m_1 depend on the commands only, not on theta_ref[k-1],
+//! so only the scan of G_0' and its one division are on the path from one
+//! sample's reference to the next. Always inlined into solve(): as a call it
+//! spilled its pieces and the minimisers to memory (about 20 instructions of
+//! the hard path).
+//! Bounded work: 3 divisions, at most 2 + 4 piece tests, no loop.
 template <typename Scalar>
-struct Piece3 {
-  Scalar slope;
-  Scalar offset;
-  Scalar root;        // -offset / slope
-  Scalar root_left;   // the root of this piece shifted left into G_0'
-  Scalar root_right;  // ... shifted right
-  Scalar slope0;      // slope + w0
-  Scalar offset_left;   // (offset + slope ah) - w0 d0
-  Scalar offset_right;  // (offset + slope al) - w0 d0
-};
-
-template <typename Scalar>
-[[nodiscard]] Piece3<Scalar> piece3(Scalar slope, Scalar offset, Scalar al, Scalar ah, Scalar w0, Scalar wd0) noexcept {
-  Piece3<Scalar> q;
-  q.slope = slope;
-  q.offset = offset;
-  q.root = -offset / slope;
-  q.slope0 = slope + w0;
-  q.offset_left = (offset + slope * ah) - wd0;
-  q.offset_right = (offset + slope * al) - wd0;
-  q.root_left = -q.offset_left / q.slope0;
-  q.root_right = -q.offset_right / q.slope0;
-  return q;
-}
-
-template <typename Scalar>
-void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight, Scalar vl, Scalar vh, Scalar al,
-               Scalar ah, std::array<Scalar, 3>& m) noexcept {
+[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
+                                             Scalar vl, Scalar vh, Scalar al, Scalar ah,
+                                             std::array<Scalar, 3>& m) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Scalar w0 = weight[0];
   const Scalar w1 = weight[1];
   const Scalar w2 = weight[2];
   const Scalar wd0 = w0 * d[0];
   const Scalar wd1 = w1 * d[1];
-  // G_2' (one piece) and its minimiser.
+  // G_2' (one piece) and its minimiser (argmin of one piece: max with -inf
+  // and min with +inf leave the root as it is).
   const Scalar o2 = -w2 * d[2];
-  const Scalar u2 = std::min(std::max(-o2 / w2, -kInf), kInf);
-  // Every piece G_1' can have: the left branch, the flat bottom, the right branch.
-  const Piece3<Scalar> left = piece3(w2 + w1, (o2 + w2 * ah) - wd1, al, ah, w0, wd0);
-  const Piece3<Scalar> flat = piece3(Scalar(0) + w1, Scalar(0) - wd1, al, ah, w0, wd0);
-  const Piece3<Scalar> right = piece3(w2 + w1, (o2 + w2 * al) - wd1, al, ah, w0, wd0);
-  const Scalar flat0_slope = Scalar(0) + w0;
-  const Scalar flat0_offset = Scalar(0) - wd0;
-  const Scalar flat0_root = -flat0_offset / flat0_slope;
-
+  const Scalar u2 = -o2 / w2;
   const Scalar m2 = std::min(std::max(u2, vl), vh);
   m[2] = m2;
-  // G_1' as shift_and_add lays it out: [left, flat, right] less the far
-  // branch when m_2 was clamped.
-  const bool low2 = u2 < vl;
-  const bool high2 = u2 > vh;
-  const Piece3<Scalar>* piece[3];
-  Scalar start[3];
-  int count = 0;
-  if (!low2) {
-    piece[count] = &left;
-    start[count++] = -kInf;  // -inf - ah
-  }
-  piece[count] = &flat;
-  start[count] = (count == 0) ? -kInf : m2 - ah;
-  ++count;
-  if (!high2) {
-    piece[count] = &right;
-    start[count++] = m2 - al;  // -inf <= m2
-  }
-  // argmin(G_1').
+  // G_1' as shift_and_add lays it out: pieces [left, flat, right] with starts
+  // [-inf, m2 - ah, m2 - al], less the far branch when m_2 was clamped (then
+  // the flat piece starts at -inf when it comes first).
+  const bool has_left = !(u2 < vl);
+  const bool has_right = !(u2 > vh);
+  const Scalar side_slope = w2 + w1;
+  const Scalar left_offset = (o2 + w2 * ah) - wd1;
+  const Scalar flat_slope = Scalar(0) + w1;
+  const Scalar flat_offset = Scalar(0) - wd1;
+  const Scalar right_offset = (o2 + w2 * al) - wd1;
+  const Scalar left_end = m2 - ah;  // the flat piece's start after a left piece
+  const Scalar right_start = m2 - al;
+  const Scalar flat_start = has_left ? left_end : -kInf;
+  // argmin(G_1'): the first piece whose half-derivative is >= 0 at its end
+  // (the last piece has no end and is never tested).
   Scalar u1;
   {
-    int i = 0;
+    Scalar slope = flat_slope;
+    Scalar offset = flat_offset;
+    Scalar start = flat_start;
     Scalar end = kInf;
-    for (; i + 1 < count; ++i) {
-      end = start[i + 1];
-      if (piece[i]->slope * end + piece[i]->offset >= Scalar(0)) break;
+    if (has_left && side_slope * left_end + left_offset >= Scalar(0)) {
+      slope = side_slope;
+      offset = left_offset;
+      start = -kInf;
+      end = left_end;
+    } else if (has_right) {
+      if (flat_slope * right_start + flat_offset >= Scalar(0)) {
+        end = right_start;
+      } else {
+        slope = side_slope;
+        offset = right_offset;
+        start = right_start;
+      }
     }
-    if (i + 1 == count) end = kInf;
-    u1 = std::min(std::max(piece[i]->root, start[i]), end);
+    u1 = std::min(std::max(-offset / slope, start), end);
   }
   const Scalar m1 = std::min(std::max(u1, vl), vh);
   m[1] = m1;
-  // argmin(G_0') as argmin_shifted scans it.
+  // G_1' as three pieces P0, P1, P2 with starts -inf, s1, s2. When m_2 was
+  // clamped G_1' has two pieces, and P2 is a phantom that starts at +inf: the
+  // scan below never generates it on the left (+inf < m1 fails), and on the
+  // right the pending piece is tested at +inf - al = +inf, which every piece
+  // passes (slopes > 0), so the scan ends exactly where the two-piece scan
+  // ends, with root_in(+inf).
+  const bool three = has_left && has_right;
+  const Scalar p0_slope = has_left ? side_slope : flat_slope;
+  const Scalar p0_offset = has_left ? left_offset : flat_offset;
+  const Scalar p1_slope = has_left ? flat_slope : side_slope;
+  const Scalar p1_offset = has_left ? flat_offset : right_offset;
+  const Scalar s1 = has_left ? left_end : right_start;
+  const Scalar s2 = three ? right_start : kInf;
+  // argmin(G_0') as argmin_shifted scans it: the pending piece (generated,
+  // its end not yet known) is tested once the next piece's start is known.
   Scalar pending_start = Scalar(0);
   Scalar pending_slope = Scalar(1);
   Scalar pending_offset = Scalar(0);
-  Scalar pending_root = Scalar(0);
   bool pending = false;
-  const auto ends_at = [&](Scalar end) noexcept {
-    return pending && pending_slope * end + pending_offset >= Scalar(0);
+  Scalar end = kInf;
+  const auto ends_at = [&](Scalar next_start) noexcept {
+    end = next_start;
+    return pending && pending_slope * next_start + pending_offset >= Scalar(0);
   };
-  const auto root_in = [&](Scalar end) noexcept { return std::min(std::max(pending_root, pending_start), end); };
-  int i = 0;
-  Scalar u0 = Scalar(0);
-  bool found = false;
-  if (!(u1 < vl)) {
-    for (; i < count && start[i] < m1; ++i) {
-      const Scalar next_start = start[i] - ah;
-      if (ends_at(next_start)) {
-        u0 = root_in(next_start);
-        found = true;
-        break;
+  // The left branch of G_1' shifted by -ah, piece (slope, offset) from `start`.
+  const auto left_piece = [&](Scalar start, Scalar slope, Scalar offset) noexcept {
+    pending_start = start;
+    pending_slope = slope + w0;
+    pending_offset = (offset + slope * ah) - wd0;
+    pending = true;
+  };
+  const auto right_piece = [&](Scalar start, Scalar slope, Scalar offset) noexcept {
+    pending_start = start;
+    pending_slope = slope + w0;
+    pending_offset = (offset + slope * al) - wd0;
+  };
+  do {  // one pass; `break` ends the scan at the piece that holds the minimiser
+    int left = 0;  // pieces of G_1' generated on the left (those with start < m1)
+    if (!(u1 < vl)) {
+      // P0 starts at -inf < m1; its shifted start -inf - ah is -inf, and nothing is pending yet.
+      left_piece(-kInf, p0_slope, p0_offset);
+      left = 1;
+      if (s1 < m1) {
+        if (ends_at(s1 - ah)) break;
+        left_piece(s1 - ah, p1_slope, p1_offset);
+        left = 2;
+        if (s2 < m1) {
+          if (ends_at(s2 - ah)) break;
+          left_piece(s2 - ah, side_slope, right_offset);
+          left = 3;
+        }
       }
+    }
+    {
+      const Scalar next_start = pending ? m1 - ah : -kInf;
+      if (ends_at(next_start)) break;
       pending_start = next_start;
-      pending_slope = piece[i]->slope0;
-      pending_offset = piece[i]->offset_left;
-      pending_root = piece[i]->root_left;
+      pending_slope = Scalar(0) + w0;
+      pending_offset = Scalar(0) - wd0;
       pending = true;
     }
-  }
-  if (!found) {
-    const Scalar next_start = pending ? m1 - ah : -kInf;
-    if (ends_at(next_start)) {
-      u0 = root_in(next_start);
-      found = true;
-    } else {
-      pending_start = next_start;
-      pending_slope = flat0_slope;
-      pending_offset = flat0_offset;
-      pending_root = flat0_root;
-      pending = true;
-    }
-  }
-  if (!found && !(u1 > vh)) {
-    i = (i > 0) ? i - 1 : 0;
-    while (i + 1 < count && start[i + 1] <= m1) ++i;
-    for (; i < count; ++i) {
-      const Scalar next_start = (start[i] <= m1) ? m1 - al : start[i] - al;
-      if (ends_at(next_start)) {
-        u0 = root_in(next_start);
-        found = true;
-        break;
+    if (!(u1 > vh)) {
+      // The piece that contains m1: the last one whose start is <= m1.
+      int i = (left > 0) ? left - 1 : 0;
+      if (i == 0 && s1 <= m1) i = 1;
+      if (i == 1 && s2 <= m1) i = 2;
+      if (i == 0) {
+        const Scalar next_start = m1 - al;  // P0 starts at -inf <= m1
+        if (ends_at(next_start)) break;
+        right_piece(next_start, p0_slope, p0_offset);
       }
-      pending_start = next_start;
-      pending_slope = piece[i]->slope0;
-      pending_offset = piece[i]->offset_right;
-      pending_root = piece[i]->root_right;
+      if (i <= 1) {
+        const Scalar next_start = (s1 <= m1) ? m1 - al : s1 - al;
+        if (ends_at(next_start)) break;
+        right_piece(next_start, p1_slope, p1_offset);
+      }
+      {
+        const Scalar next_start = (s2 <= m1) ? m1 - al : s2 - al;
+        if (ends_at(next_start)) break;
+        right_piece(next_start, side_slope, right_offset);
+      }
     }
-  }
-  if (!found) u0 = root_in(kInf);
+    end = kInf;
+  } while (false);
+  const Scalar u0 = std::min(std::max(-pending_offset / pending_slope, pending_start), end);
   m[0] = std::min(std::max(u0, vl), vh);
 }
 
@@ -459,8 +466,8 @@ void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weig
 //! @note Bounded work (the maximum per call, whatever the data): the fast
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
 //!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
-//!       2(N-1-h)+1 pieces with one division each (N = 3: the 11 divisions
-//!       of detail::backward3 instead), and the forward pass of N clamps. No
+//!       2(N-1-h)+1 pieces with one division each (N = 3: detail::backward3,
+//!       the same 3 divisions without loops), and the forward pass of N clamps. No
 //!       loop runs more than 2N - 1 times (see the file comment for N = 3).
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
@@ -515,7 +522,11 @@ template <typename Scalar, std::size_t N>
   const auto close = [](Scalar x, Scalar bound, Scalar scale) noexcept { return std::fabs(x - bound) <= scale; };
   const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
   const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
-  solution.status = RateQpStatus::kModified;
+  // The rows are collected in a local mask without branches: which rows
+  // hold varies from sample to sample, and a branch per row was mispredicted
+  // about once a sample on the worst stream.
+  RateQpStatus status = RateQpStatus::kModified;
+  std::uint32_t rows = 0;
   Scalar previous = p;
   Scalar phi_prev = problem.ref1;
   for (int h = 0; h < kN; ++h) {
@@ -528,21 +539,25 @@ template <typename Scalar, std::size_t N>
     if (!(lo <= hi)) {
       // Only from an invalid state (|p| far beyond the velocity limit):
       // decelerate as hard as the acceleration rows allow.
-      solution.status = RateQpStatus::kInfeasible;
+      status = RateQpStatus::kInfeasible;
       u = (previous > vh) ? lo_acc : hi_acc;
     } else {
       u = std::min(std::max(mh, lo), hi);
     }
     const Scalar a = u - previous;
     const Scalar a_scale = kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
-    if (close(u, vl, v_scale)) solution.active_rows |= row_bit(h, RowKind::kVelocityLower);
-    if (close(u, vh, v_scale)) solution.active_rows |= row_bit(h, RowKind::kVelocityUpper);
-    if (close(a, al, a_scale)) solution.active_rows |= row_bit(h, RowKind::kAccelerationLower);
-    if (close(a, ah, a_scale)) solution.active_rows |= row_bit(h, RowKind::kAccelerationUpper);
+    const auto bit = [](bool holds, int row, RowKind kind) noexcept {
+      return static_cast<std::uint32_t>(holds) << static_cast<unsigned>(4 * row + static_cast<int>(kind));
+    };
+    rows |= bit(close(u, vl, v_scale), h, RowKind::kVelocityLower) | bit(close(u, vh, v_scale), h, RowKind::kVelocityUpper) |
+            bit(close(a, al, a_scale), h, RowKind::kAccelerationLower) |
+            bit(close(a, ah, a_scale), h, RowKind::kAccelerationUpper);
     phi_prev = phi_prev + u;
     solution.phi[static_cast<std::size_t>(h)] = phi_prev;
     previous = u;
   }
+  solution.active_rows = rows;
+  solution.status = status;
   return solution;
 }
 
