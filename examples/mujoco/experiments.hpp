@@ -320,85 +320,166 @@ inline double drive_friction_needed(const motion::Scenario& scenario, double t, 
   if (!(share > 0.0 && share < 1.0)) return std::numeric_limits<double>::quiet_NaN();
   return (std::sin(theta) + a_max / 9.81) / (share * std::cos(theta));
 }
+//! `s` with the feet of Arms 2 and 3 pressed `press` m into the ground wherever they stand on it (their command
+//! at the wheel's contact height, torso frame).
+inline motion::Scenario press_stance_feet(const motion::Scenario& s, double press) {
+  motion::Scenario out;
+  for (motion::Keyframe k : s.keyframes()) {
+    const double ground = k.value[motion::channel::kArm1 + 2] - robot::arms_arm1<double>().wheel_radius;
+    for (const std::size_t arm : {motion::channel::kArm2, motion::channel::kArm3}) {
+      if (std::fabs(k.value[arm + 2] - ground) < 1e-9) k.value[arm + 2] -= press;
+    }
+    (void)out.add(k);
+  }
+  return out;
+}
 }  // namespace detail
 
-//! exp4 (the paper's Exp. 4): up a slope by wheeled-legged walking (5 cycles), down it again by wheeled
-//! driving backwards with Arms 2 and 3 lifted (0.15 m/s, the walked distance). The slope (--slope-deg,
-//! 0-15, default 10) is the whole floor: a plane through the start rising along the course's x, the
-//! robot starting on it, its torso parallel to it. In the incline's frame the scenario is the flat-ground
-//! one (feet and wheel on the plane, the torso's attitude the slope's): only gravity turns, by the slope,
-//! towards the foot of the slope. Static stability is checked with gravity so turned (the weight's line
-//! through the support polygon on the incline). Not modelled: the transitions from level ground onto the
-//! slope and off it at the top (edges the planar model does not have). Passing adds: the torso reaches 85 % of the
-//! climb (the top) and ends within 15 % of it from the start (the bottom).
+//! exp4 (the paper's Exp. 4): up a slope by wheeled-legged walking (5 cycles), down it again backwards at 0.15 m/s
+//! (the walked distance). The slope (--slope-deg, 0-15, default 10) is the whole floor: a plane through the start
+//! rising along the course's x, the robot starting on it, its torso parallel to it. In the incline's frame the
+//! scenario is the flat-ground one (feet and wheel on the plane, the torso's attitude the slope's): only gravity
+//! turns, by the slope, towards the foot of the slope. Static stability is checked with gravity so turned (the
+//! weight's line through the support polygon on the incline). Not modelled: the transitions from level ground onto
+//! the slope and off it at the top (edges the planar model does not have). Passing adds: the torso reaches 85 % of
+//! the climb (the top) and ends within 15 % of it from the start (the bottom).
 //!
-//! The drive down is closed on a pose estimate (detail::SlipCompensation): open loop, the torso ends down the
-//! slope of its start by what the wheel and the feet slipped on the way up and down (2.8 cm at friction 0.5,
-//! 10 deg, against the 2 cm the net distance allows), because only the active wheel and the feet grip along
-//! the slope: the passive wheels roll freely and carry about half the weight. An incline whose drive down the
-//! ground's friction cannot hold (detail::drive_friction_needed, with a margin) is refused.
+//! Only the active wheel (braked by its servo) and the feet grip along the slope: the two passive wheels roll
+//! freely. The planner knows the incline and the ground's friction and picks one of two modes by the friction cone
+//! (the `terrain` key names it):
+//!  * **drive**, the paper's: the walk in the home stance, then wheeled driving down with Arms 2 and 3 lifted. The
+//!    wheel alone then holds the robot on its share of the load (detail::drive_friction_needed: 0.43 at 10 deg,
+//!    0.68 at 15), chosen when the friction is at least kFrictionMargin times that.
+//!  * **legs**, below it: the legs press down and carry what the passive wheels would. The walk's stance is
+//!    narrower (feet at |y_B| 0.12 m, not 0.20) and its feet are commanded 2 mm into the ground wherever they stand:
+//!    the servos' stiffness then lifts part of the torso off the passive wheels (standing at 15 deg their share
+//!    falls from 45 % to 12 %, measured), and in a swing, when the support is the wheel, the stance foot and the
+//!    swing side's passive wheel, that wheel's share is d_weight / d_wheel from the line of the other two: 0.39
+//!    with the feet at 0.20, 0.32 at 0.12 (the weight's line at x_B 0.09 m on the 15 deg incline), so the grip
+//!    needs tan(theta) / 0.68 = 0.39 at 15 deg, not 0.44. The way down is driving with the feet on the ground
+//!    (pressed 0.5 mm: they carry 34 % of the load, the passive wheels 36 %, the wheel 30 %, measured at 15 deg):
+//!    the sliding feet brake by mu N_feet against m g sin(theta) and the wheel takes up the difference within its
+//!    cone, so the robot holds as long as mu >= tan(theta) on the gripping contacts (0.27 at 15 deg); with the
+//!    feet lifted at friction 0.5 it slid from the first instant. kFrictionMargin times tan(theta) plus the
+//!    ramps' deceleration is checked (0.32 at 15 deg): nothing in the stated ranges is refused.
+//! The drive down is closed on a pose estimate in both modes (detail::SlipCompensation): open loop, the torso ends
+//! down the slope of its start by what the wheel and the feet slipped (2.8 cm at friction 0.5, 10 deg, against the
+//! 2 cm the net distance allows).
 inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp4";
   const double slope_deg = std::isnan(o.slope_deg) ? 10.0 : o.slope_deg;
   const double th = slope_deg * 3.14159265358979323846 / 180.0;
+  const Eigen::Vector3d gravity(-std::sin(th), 0.0, -std::cos(th));
   motion::WalkParameters up;
   up.cycles = 5;
-  const motion::Generated walked = motion::walk(up);
-  if (!walked.ok()) {
-    error = "exp4 scenario: " + walked.message;
+  motion::DriveParameters down;
+  down.v = -0.15;
+  // The steering does not change on this straight course: the steer-out is a 1 s hold on the wheel, in which the
+  // slip compensation takes up the braking's slip (4 of its time constants).
+  down.steer_time = 1.0;
+  const auto build_drive = [&](motion::Generated& walked, motion::Generated& g) {
+    walked = motion::walk(up);
+    if (!walked.ok()) return walked.message;
+    down.stance = up.stance;
+    const std::vector<PlannedPose> path = plan_path(walked.scenario, motion::RobotModel{}, up.stance);
+    const double climb = path.back().x - path.front().x;
+    down.cruise_time = std::max(0.0, climb / -down.v - down.ramp_time);  // each smoothstep ramp covers v ramp_time / 2
+    g = motion::sequence({walked, motion::drive(down)}, 0.0);
+    return g.ok() ? std::string() : g.message;
+  };
+  motion::Generated walked, g;
+  std::string message = build_drive(walked, g);
+  if (!message.empty()) {
+    error = "exp4 scenario: " + message;
     return false;
   }
   const std::vector<PlannedPose> walk_path = plan_path(walked.scenario, motion::RobotModel{}, up.stance);
   const double climb = walk_path.back().x - walk_path.front().x;
-  motion::DriveParameters down;
-  down.v = -0.15;
-  down.cruise_time = std::max(0.0, climb / -down.v - down.ramp_time);  // each smoothstep ramp covers v ramp_time / 2
-  // The steering does not change on this straight course: the steer-out is a 1 s hold on the wheel with the feet
-  // still lifted, in which the slip compensation takes up the braking's slip (4 of its time constants).
-  down.steer_time = 1.0;
-  const motion::Generated g = motion::sequence({walked, motion::drive(down)}, 0.0);
-  if (!g.ok()) {
-    error = "exp4 scenario: " + g.message;
-    return false;
-  }
-  if (!detail::require_stability(g.scenario, Eigen::Vector3d(-std::sin(th), 0.0, -std::cos(th)), "exp4", error)) return false;
-  // The friction cone of the drive down (detail::drive_friction_needed), sampled mid-cruise; the smoothstep ramps'
-  // peak acceleration is 1.5 |v| / ramp_time. Refused below kFrictionMargin times it: at 1.03-1.06 times (15 deg at
-  // friction 0.7, 11 deg at 0.5 with masses x0.8) the wheel slid 2-6 cm, its torque rippling by +-0.3 Nm (its PSMC
-  // on the quantized encoder) on the 1.1 Nm it holds at 10 deg.
+  // The friction cone of the drive down with the feet lifted (detail::drive_friction_needed), sampled mid-cruise;
+  // the smoothstep ramps' peak acceleration is 1.5 |v| / ramp_time. Driven so at kFrictionMargin times it or more:
+  // at 1.03-1.06 times (15 deg at friction 0.7, 11 deg at 0.5 with masses x0.8) the wheel slid 2-6 cm, its torque
+  // rippling by +-0.3 Nm (its PSMC on the quantized encoder) on the 1.1 Nm it holds at 10 deg.
   constexpr double kFrictionMargin = 1.1;
   const double t_walk = walked.scenario.end_time() - walked.scenario.start_time();
   const double t_cruise =
       g.scenario.start_time() + t_walk + down.lift_time + down.steer_time + down.ramp_time + 0.5 * down.cruise_time;
   double share = 0.0;
   const double a_max = 1.5 * std::fabs(down.v) / down.ramp_time;
-  const double mu_needed = detail::drive_friction_needed(g.scenario, t_cruise, th, a_max, &share);
-  if (!(o.friction >= kFrictionMargin * mu_needed)) {
-    char buf[320];
-    std::snprintf(buf, sizeof(buf),
-                  "exp4 scenario: the ground's friction %g cannot hold the robot driving down %g deg: the active "
-                  "wheel, the only contact gripping along the slope with the feet lifted, carries %.0f %% of the load "
-                  "and needs friction %.2f (%.2f with the margin %.1f)",
-                  o.friction, slope_deg, 100.0 * share, mu_needed, kFrictionMargin * mu_needed, kFrictionMargin);
-    error = buf;
-    return false;
+  const double mu_drive = detail::drive_friction_needed(g.scenario, t_cruise, th, a_max, &share);
+  const bool legs = !(o.friction >= kFrictionMargin * mu_drive);
+  // legs: the grip of the wheel and the feet, the passive wheels unloaded: mu >= tan(theta) + a_max / (g cos(theta)).
+  const double mu_legs = std::tan(th) + a_max / (9.81 * std::cos(th));
+  constexpr double kWalkPress = 0.002, kDragPress = 0.0005;  // m: the feet commanded into the ground (see above)
+  double t_drag = 0.0;  // legs: the drive's start, scenario time after the walk
+  if (legs) {
+    if (!(o.friction >= kFrictionMargin * mu_legs)) {
+      char buf[320];
+      std::snprintf(buf, sizeof(buf),
+                    "exp4 scenario: the ground's friction %g cannot hold the robot on %g deg: with the passive wheels "
+                    "unloaded the wheel and the feet need friction %.2f (%.2f with the margin %.1f)",
+                    o.friction, slope_deg, mu_legs, kFrictionMargin * mu_legs, kFrictionMargin);
+      error = buf;
+      return false;
+    }
+    up.stance.foot_y = 0.12;
+    message = build_drive(walked, g);  // the walk in the narrow stance (its distance is the home stance's)
+    if (!message.empty()) {
+      error = "exp4 scenario: " + message;
+      return false;
+    }
+    // The drive with the feet on the ground: the home posture, the wheel's phases as drive()'s, a 1 s hold.
+    const motion::RobotModel model;
+    motion::KeyframeBuilder b(model);
+    const motion::KeyframeBuilder::State ground = b.home(up.stance);
+    robot::TricycleCommand<double> wheel;
+    if (!motion::detail::wheel_command(model, up.stance, down.v, 0.0, wheel, message)) {
+      error = "exp4 scenario: " + message;
+      return false;
+    }
+    double t = 0.0;
+    b.add(t, ground);
+    motion::detail::drive_phase(b, t, ground, wheel.steering, wheel.wheel_rate, down.steer_time, down.ramp_time,
+                                down.cruise_time);
+    b.add(t + 1.0, ground);
+    const motion::Generated drag = b.finish();
+    if (!drag.ok()) {
+      error = "exp4 scenario: " + drag.message;
+      return false;
+    }
+    // 1 s between the two presses (the walk's ends at rest in the home posture, the drive's starts there).
+    constexpr double kGap = 1.0;
+    motion::Scenario both;
+    if (motion::concatenate(detail::press_stance_feet(walked.scenario, kWalkPress),
+                            detail::press_stance_feet(drag.scenario, kDragPress), kGap, both) != motion::ConcatError::kNone) {
+      error = "exp4 scenario: the walk and the drive do not join";
+      return false;
+    }
+    g.scenario = both;
+    t_drag = t_walk + kGap;
   }
+  if (!detail::require_stability(g.scenario, gravity, "exp4", error)) return false;
   e.scenario = g.scenario;
   e.stance = up.stance;
   e.planned_min_height = up.stance.height;
   e.model.floor_rotation = Eigen::AngleAxisd(-th, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  char buf[200];
-  std::snprintf(buf, sizeof(buf),
-                "slope %g deg (an incline rising along x, %.3f m climbed on it; the drive down needs friction %.2f)",
-                slope_deg, climb, mu_needed);
+  char buf[240];
+  if (legs) {
+    std::snprintf(buf, sizeof(buf),
+                  "slope %g deg (an incline rising along x, %.3f m climbed on it; down with the feet on the ground: "
+                  "friction %g < %.2f the drive with them lifted needs, %.2f the legs' grip does)",
+                  slope_deg, climb, o.friction, kFrictionMargin * mu_drive, mu_legs);
+  } else {
+    std::snprintf(buf, sizeof(buf),
+                  "slope %g deg (an incline rising along x, %.3f m climbed on it; the drive down needs friction %.2f)",
+                  slope_deg, climb, mu_drive);
+  }
   e.terrain = buf;
   e.reach_x = 0.85 * climb;
   e.end_x_max = 0.15 * climb;
   // The slip compensation acts while the wheel drives down: faded in over the speed-up, frozen when the feet are
-  // set down (run time: the lead-in, the walk, the feet lifted, the steer-in).
-  const double t_drive = e.lead_in + (walked.scenario.end_time() - walked.scenario.start_time());
+  // set down or, legs, at the drive's end (run time: the lead-in, the walk, the feet lifted or the gap, the steer-in).
   auto slip = std::make_shared<detail::SlipCompensation>();
-  slip->fade_start = t_drive + down.lift_time + down.steer_time;
+  slip->fade_start = e.lead_in + (legs ? t_drag : t_walk + down.lift_time) + down.steer_time;
   slip->fade_time = down.ramp_time;
   slip->freeze = slip->fade_start + 2.0 * down.ramp_time + down.cruise_time + down.steer_time;
   slip->wheel_radius = robot::arms_arm1<double>().wheel_radius;
