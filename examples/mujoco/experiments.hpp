@@ -320,6 +320,36 @@ inline double drive_friction_needed(const motion::Scenario& scenario, double t, 
   if (!(share > 0.0 && share < 1.0)) return std::numeric_limits<double>::quiet_NaN();
   return (std::sin(theta) + a_max / 9.81) / (share * std::cos(theta));
 }
+//! exp4's drive down with the feet on the ground: the feet's press closed on the wheel's torque. The sliding feet
+//! brake by mu N_feet; the wheel takes up the difference to m g sin(theta) within its cone, braking (torque > 0) or
+//! pushing (< 0). The press that balances the two depends on the friction, the slope and the mass, so it is not
+//! planned but regulated: while the robot drives at its cruise speed, the extra press d integrates the wheel's
+//! torque, dd/dt = gain tau (braking: press harder, the feet take more of the brake; pushing: less), bounded to
+//! +-`max_extra` and `max_rate`, held outside the cruise (at rest the feet's static friction holds, the torque says
+//! nothing about the sliding balance). About 1.4 Nm per mm of press (0.5 mm moved the feet's share of the load by
+//! 25 %, at 15 deg): the gain 2.4 mm/(Nm s) settles in about 0.3 s. The torque is the wheel's servo command, which
+//! the robot's controller has.
+struct PressControl {
+  double start = 0.0, stop = 0.0;  ///< run time of the cruise, s
+  double gain = 2.4e-3;            ///< m / (N m s)
+  double max_extra = 0.0005;       ///< m
+  double max_rate = 0.002;         ///< m/s
+  double extra = 0.0, last_t = 0.0;
+  int wheel = -1;  ///< the wheel's actuator
+
+  void apply(World& w, double t, robot::RobotCommand<double>& c) noexcept {
+    const double dt = t - last_t;
+    last_t = t;
+    if (wheel < 0) wheel = mj_name2id(w.model(), mjOBJ_ACTUATOR, "theta_w");
+    if (t > start && t < stop && wheel >= 0) {
+      const double rate = std::clamp(gain * w.data()->ctrl[wheel], -max_rate, max_rate);
+      extra = std::clamp(extra + rate * dt, -max_extra, max_extra);
+    }
+    c.arm2.z() -= extra;
+    c.arm3.z() -= extra;
+  }
+};
+
 //! `s` with the feet of Arms 2 and 3 pressed `press` m into the ground wherever they stand on it (their command
 //! at the wheel's contact height, torso frame).
 inline motion::Scenario press_stance_feet(const motion::Scenario& s, double press) {
@@ -356,12 +386,15 @@ inline motion::Scenario press_stance_feet(const motion::Scenario& s, double pres
 //!    falls from 45 % to 12 %, measured), and in a swing, when the support is the wheel, the stance foot and the
 //!    swing side's passive wheel, that wheel's share is d_weight / d_wheel from the line of the other two: 0.39
 //!    with the feet at 0.20, 0.32 at 0.12 (the weight's line at x_B 0.09 m on the 15 deg incline), so the grip
-//!    needs tan(theta) / 0.68 = 0.39 at 15 deg, not 0.44. The way down is driving with the feet on the ground
-//!    (pressed 0.5 mm: they carry 34 % of the load, the passive wheels 36 %, the wheel 30 %, measured at 15 deg):
-//!    the sliding feet brake by mu N_feet against m g sin(theta) and the wheel takes up the difference within its
-//!    cone, so the robot holds as long as mu >= tan(theta) on the gripping contacts (0.27 at 15 deg); with the
-//!    feet lifted at friction 0.5 it slid from the first instant. kFrictionMargin times tan(theta) plus the
-//!    ramps' deceleration is checked (0.32 at 15 deg): nothing in the stated ranges is refused.
+//!    needs tan(theta) / 0.68 = 0.39 at 15 deg, not 0.44. The way down is driving with the feet on the ground,
+//!    pressed 0.5 mm (at 15 deg and friction 0.5 the feet carry 59 % of the load, the wheel 21 %, the passive wheels
+//!    20 %, measured): the sliding feet brake by mu N_feet against m g sin(theta), the wheel takes up the difference
+//!    within its cone, and the press is closed on the wheel's torque (detail::PressControl) so that the feet's
+//!    brake balances the slope at any friction and mass (planned, at friction 0.74 the feet braked harder than the
+//!    slope pulls and the wheel, pushing, stalled 30 cm short). So the robot holds as long as mu >= tan(theta) on the
+//!    gripping contacts (0.27 at 15 deg); with the feet lifted at friction 0.5 it slid from the first instant.
+//!    kFrictionMargin times tan(theta) plus the ramps' deceleration is checked (0.32 at 15 deg): nothing in the
+//!    stated ranges is refused.
 //! The drive down is closed on a pose estimate in both modes (detail::SlipCompensation): open loop, the torso ends
 //! down the slope of its start by what the wheel and the feet slipped (2.8 cm at friction 0.5, 10 deg, against the
 //! 2 cm the net distance allows).
@@ -485,7 +518,21 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   slip->wheel_radius = robot::arms_arm1<double>().wheel_radius;
   slip->rotation_t = e.model.floor_rotation.transpose();
   slip->seed(o.seed);
-  e.feedback = [slip](World& w, double t, robot::RobotCommand<double>& c) { slip->apply(w, t, c); };
+  if (legs) {
+    // The feet brake too, so the wheel's cone is not all that holds the robot: the correction may be faster (a
+    // steady speed costs the sliding feet no force; the acceleration bound stays), to take up the walk's slip,
+    // 5.3 cm at 15 deg, friction 0.5 and masses x1.2, within the 2.7 s cruise.
+    slip->max_speed = 0.03;
+    auto press = std::make_shared<detail::PressControl>();
+    press->start = slip->fade_start + down.ramp_time;
+    press->stop = press->start + down.cruise_time;
+    e.feedback = [slip, press](World& w, double t, robot::RobotCommand<double>& c) {
+      slip->apply(w, t, c);
+      press->apply(w, t, c);
+    };
+  } else {
+    e.feedback = [slip](World& w, double t, robot::RobotCommand<double>& c) { slip->apply(w, t, c); };
+  }
   return true;
 }
 

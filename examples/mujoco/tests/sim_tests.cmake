@@ -22,11 +22,6 @@ arms_sim_test(slope_elsewhere bad --experiment exp2 --output-dir ${_sim_work}/ba
 arms_sim_test(bad_step bad --experiment exp7 --output-dir ${_sim_work}/bad --step-mm 90)
 arms_sim_test(bad_lawn bad --experiment exp7 --output-dir ${_sim_work}/bad --slope-deg 12)
 arms_sim_test(step_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad --step-mm 60)
-# A slope the ground's friction cannot hold the robot on (the drive down needs 0.68 at 15 deg, 0.75 with the
-# margin): refused, exit 1, as an unstable scenario is. At friction 0.5 the robot slid 7 m down and fell.
-set(ARMS_SIM_TEST_MATCH "friction 0.5 cannot hold the robot driving down 15 deg.*needs friction 0.68")
-arms_sim_test(exp4_slope_too_slippery refused --experiment exp4 --slope-deg 15 --friction 0.5)
-unset(ARMS_SIM_TEST_MATCH)
 if(ARMS_SANITIZE)
   arms_sim_test(stand_short keys --experiment stand --duration 2)
 else()
@@ -43,5 +38,9 @@ else()
   # The ground's friction at the range's low end with the lightest robot: open loop, the wheel and the feet
   # slipped 3.7 cm on the 10 deg incline (2 cm allowed); closed on the pose estimate, 2 mm. About 4 s.
   arms_sim_test(exp4_low_friction run --experiment exp4 --friction 0.5 --mass-scale 0.8)
+  # The steepest incline at the lowest friction: the drive down with the feet lifted would need 0.68 (the wheel
+  # alone holds); the legs carry the torso instead (a narrow stance pressed into the ground, the feet braking on
+  # the way down). With the feet lifted the robot slid 7 m down and fell. About 6 s.
+  arms_sim_test(exp4_steep_slippery run --experiment exp4 --slope-deg 15 --friction 0.5)
   arms_sim_test(exp7 run --experiment exp7)  # the whole 88 s course: about 11 s on an idle 2-core machine
 endif()

@@ -331,3 +331,62 @@ TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
     EXPECT_NEAR(wheel_n / total_n, share, 0.02) << "slope " << o.slope_deg;
   }
 }
+
+// exp4 below the friction the drive with the feet lifted needs: the legs carry the torso, and the contacts that grip
+// along the slope (the braked wheel and the pressed feet; the passive wheels roll freely) must carry enough of the
+// normal load that their friction cone holds the robot: mu (N_wheel + N_feet) / N >= tan(theta). MuJoCo's contact
+// forces, averaged over the last 1 s of the drive down's cruise, at a random incline in 12-15 deg and a friction
+// in 0.5-0.55 (the legs mode there: the drive with the feet lifted needs 0.57-0.75 with its margin). With the feet
+// lifted the wheel's share is 43-46 %, standing unpressed the wheel and the feet carry 53 % at 15 deg: both fail
+// this. Also: nothing in exp4's stated ranges (0-15 deg, friction 0.5-1.2) is refused (40 random builds). 6 s.
+TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
+#ifdef ARMS_SANITIZED_BUILD
+  GTEST_SKIP() << "a closed-loop exp4 run (6 s in Release): not in the sanitizer build";
+#endif
+  std::mt19937_64 rng(arms::test::kSeed + 1913);
+  std::uniform_real_distribution<double> any_slope(0.0, 15.0), any_friction(0.5, 1.2);
+  for (int trial = 0; trial < 40; ++trial) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp4";
+    o.slope_deg = trial == 0 ? 15.0 : any_slope(rng);
+    o.friction = trial == 0 ? 0.5 : any_friction(rng);
+    arms::mujoco::Experiment e;
+    std::string error;
+    EXPECT_TRUE(arms::mujoco::build_experiment(o, e, error)) << o.slope_deg << " deg, friction " << o.friction << ": " << error;
+  }
+  arms::mujoco::RunOptions o;
+  o.experiment = "exp4";
+  o.slope_deg = std::uniform_real_distribution<double>(12.0, 15.0)(rng);
+  o.friction = std::uniform_real_distribution<double>(0.5, 0.55)(rng);
+  o.render = false;
+  arms::mujoco::Experiment e;
+  std::string error;
+  ASSERT_TRUE(arms::mujoco::build_experiment(o, e, error)) << error;
+  ASSERT_NE(e.terrain.find("feet on the ground"), std::string::npos) << e.terrain;
+  // The drive's cruise in run time (after the lead-in): it ends 3 s before the scenario (the ramp-down, the steer-out
+  // and the hold, 1 s each); the last 1 s of it.
+  const double t_end_cruise = e.lead_in + (e.scenario.end_time() - e.scenario.start_time()) - 3.0;
+  double grip_n = 0.0, total_n = 0.0;
+  e.hook = [&](arms::mujoco::World& w, double t) {
+    if (t < t_end_cruise - 1.0 || t > t_end_cruise) return;
+    const mjModel* m = w.model();
+    const mjData* d = w.data();
+    for (int i = 0; i < d->ncon; ++i) {
+      double f[6];
+      mj_contactForce(m, d, i, f);
+      const int g = d->contact[i].geom1 == 0 ? d->contact[i].geom2 : d->contact[i].geom1;
+      const std::string body = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+      total_n += f[0];
+      if (body.rfind("passive_wheel", 0) != 0) grip_n += f[0];
+    }
+  };
+  arms::mujoco::RunOptions run = o;
+  run.duration = t_end_cruise + 0.01;
+  arms::mujoco::Runner runner(run, e);
+  ASSERT_TRUE(runner.setup(error)) << error;
+  (void)runner.run(nullptr, 1);
+  ASSERT_GT(total_n, 0.0);
+  const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
+  EXPECT_GE(o.friction * grip_n / total_n, std::tan(th))
+      << "slope " << o.slope_deg << ", friction " << o.friction << ": the wheel and the feet carry " << grip_n / total_n;
+}
