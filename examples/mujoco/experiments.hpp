@@ -325,8 +325,9 @@ inline double drive_friction_needed(const motion::Scenario& scenario, double t, 
 //! pushing (< 0). The press that balances the two depends on the friction, the slope and the mass, so it is not
 //! planned but regulated: while the robot drives at its cruise speed, the extra press d integrates the wheel's
 //! torque, dd/dt = gain tau (braking: press harder, the feet take more of the brake; pushing: less), bounded to
-//! +-`max_extra` and `max_rate`, held outside the cruise (at rest the feet's static friction holds, the torque says
-//! nothing about the sliding balance). About 1.4 Nm per mm of press (0.5 mm moved the feet's share of the load by
+//! +-`max_extra` and `max_rate`, held before the cruise (at rest the feet's static friction holds, the torque says
+//! nothing about the sliding balance) and after it back to at least the planned press at `max_rate` (left lower,
+//! the passive wheels took the load back at rest and the robot slid 3 cm down at friction 0.5, masses x0.8). About 1.4 Nm per mm of press (0.5 mm moved the feet's share of the load by
 //! 25 %, at 15 deg): the gain 2.4 mm/(Nm s) settles in about 0.3 s. The torque is the wheel's servo command, which
 //! the robot's controller has.
 struct PressControl {
@@ -344,6 +345,8 @@ struct PressControl {
     if (t > start && t < stop && wheel >= 0) {
       const double rate = std::clamp(gain * w.data()->ctrl[wheel], -max_rate, max_rate);
       extra = std::clamp(extra + rate * dt, -max_extra, max_extra);
+    } else if (t >= stop && extra < 0.0) {
+      extra = std::min(0.0, extra + max_rate * dt);  // at rest the planned press holds (it unloads the passive wheels)
     }
     c.arm2.z() -= extra;
     c.arm3.z() -= extra;
@@ -384,17 +387,18 @@ inline motion::Scenario press_stance_feet(const motion::Scenario& s, double pres
 //!    narrower (feet at |y_B| 0.12 m, not 0.20) and its feet are commanded 2 mm into the ground wherever they stand:
 //!    the servos' stiffness then lifts part of the torso off the passive wheels (standing at 15 deg their share
 //!    falls from 45 % to 12 %, measured), and in a swing, when the support is the wheel, the stance foot and the
-//!    swing side's passive wheel, that wheel's share is d_weight / d_wheel from the line of the other two: 0.39
-//!    with the feet at 0.20, 0.32 at 0.12 (the weight's line at x_B 0.09 m on the 15 deg incline), so the grip
-//!    needs tan(theta) / 0.68 = 0.39 at 15 deg, not 0.44. The way down is driving with the feet on the ground,
-//!    pressed 0.5 mm (at 15 deg and friction 0.5 the feet carry 59 % of the load, the wheel 21 %, the passive wheels
-//!    20 %, measured): the sliding feet brake by mu N_feet against m g sin(theta), the wheel takes up the difference
-//!    within its cone, and the press is closed on the wheel's torque (detail::PressControl) so that the feet's
-//!    brake balances the slope at any friction and mass (planned, at friction 0.74 the feet braked harder than the
-//!    slope pulls and the wheel, pushing, stalled 30 cm short). So the robot holds as long as mu >= tan(theta) on the
-//!    gripping contacts (0.27 at 15 deg); with the feet lifted at friction 0.5 it slid from the first instant.
-//!    kFrictionMargin times tan(theta) plus the ramps' deceleration is checked (0.32 at 15 deg): nothing in the
-//!    stated ranges is refused.
+//!    swing side's passive wheel, that wheel's share (the statics of three contacts, no press changes it) is the
+//!    weight line's distance from the line through the other two over its own: smaller the nearer the stance foot
+//!    is to the middle (MuJoCo's contact forces at 15 deg: 45-48 % with the feet at 0.20 m, 37-38 % at 0.12), so
+//!    the grip needs tan(theta) / 0.62 = 0.43 at 15 deg, not 0.50. The way down is driving with the feet on the
+//!    ground, pressed 0.5 mm (at 15 deg and friction 0.5 the feet carry 59 % of the load, the wheel 21 %, the
+//!    passive wheels 20 %, measured): the sliding feet brake by mu N_feet against m g sin(theta), the wheel takes
+//!    up the difference within its cone, and the press is closed on the wheel's torque (detail::PressControl) so
+//!    that the feet's brake balances the slope at any friction and mass (planned, at friction 0.65-0.74 the feet
+//!    braked harder than the slope pulls and the wheel, pushing, stalled 23-31 cm short). So the robot holds as
+//!    long as mu >= tan(theta) on the gripping contacts (0.27 at 15 deg); with the feet lifted at friction 0.5 it
+//!    slid from the first instant. kFrictionMargin times tan(theta) plus the ramps' deceleration is checked (0.32
+//!    at 15 deg): nothing in the stated ranges is refused.
 //! The drive down is closed on a pose estimate in both modes (detail::SlipCompensation): open loop, the torso ends
 //! down the slope of its start by what the wheel and the feet slipped (2.8 cm at friction 0.5, 10 deg, against the
 //! 2 cm the net distance allows).
@@ -482,8 +486,10 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
     // 1 s between the two presses (the walk's ends at rest in the home posture, the drive's starts there).
     constexpr double kGap = 1.0;
     motion::Scenario both;
-    if (motion::concatenate(detail::press_stance_feet(walked.scenario, kWalkPress),
-                            detail::press_stance_feet(drag.scenario, kDragPress), kGap, both) != motion::ConcatError::kNone) {
+    const motion::Scenario walk_pressed = detail::press_stance_feet(walked.scenario, kWalkPress);
+    const motion::Scenario drag_pressed = detail::press_stance_feet(drag.scenario, kDragPress);
+    const motion::ConcatError joined = motion::concatenate(walk_pressed, drag_pressed, kGap, both);
+    if (joined != motion::ConcatError::kNone) {
       error = "exp4 scenario: the walk and the drive do not join";
       return false;
     }

@@ -332,13 +332,14 @@ TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
   }
 }
 
-// exp4 below the friction the drive with the feet lifted needs: the legs carry the torso, and the contacts that grip
-// along the slope (the braked wheel and the pressed feet; the passive wheels roll freely) must carry enough of the
-// normal load that their friction cone holds the robot: mu (N_wheel + N_feet) / N >= tan(theta). MuJoCo's contact
-// forces, averaged over the last 1 s of the drive down's cruise, at a random incline in 12-15 deg and a friction
-// in 0.5-0.55 (the legs mode there: the drive with the feet lifted needs 0.57-0.75 with its margin). With the feet
-// lifted the wheel's share is 43-46 %, standing unpressed the wheel and the feet carry 53 % at 15 deg: both fail
-// this. Also: nothing in exp4's stated ranges (0-15 deg, friction 0.5-1.2) is refused (40 random builds). 6 s.
+// exp4 below the friction the drive with the feet lifted needs: the legs carry the torso, so the passive wheels
+// (rolling freely) carry little of the normal load and the contacts that grip along the slope (the braked wheel and
+// the pressed feet) enough that their friction cone holds the robot with the check's margin: mu (N_wheel + N_feet) / N
+// >= 1.1 tan(theta). MuJoCo's contact forces, averaged over the last 1 s of the drive down's cruise, at a random
+// incline in 12-15 deg and a friction in 0.5-0.55 (the legs mode there: the drive with the feet lifted needs
+// 0.57-0.75 with its margin). With the feet lifted the passive wheels carry 54-57 %, standing unpressed 47 % at 15
+// deg: both fail the first bound. Also: nothing in exp4's stated ranges (0-15 deg, friction 0.5-1.2) is refused (40
+// random builds). 6 s.
 TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
 #ifdef ARMS_SANITIZED_BUILD
   GTEST_SKIP() << "a closed-loop exp4 run (6 s in Release): not in the sanitizer build";
@@ -352,7 +353,8 @@ TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
     o.friction = trial == 0 ? 0.5 : any_friction(rng);
     arms::mujoco::Experiment e;
     std::string error;
-    EXPECT_TRUE(arms::mujoco::build_experiment(o, e, error)) << o.slope_deg << " deg, friction " << o.friction << ": " << error;
+    EXPECT_TRUE(arms::mujoco::build_experiment(o, e, error))
+        << o.slope_deg << " deg, friction " << o.friction << ": " << error;
   }
   arms::mujoco::RunOptions o;
   o.experiment = "exp4";
@@ -387,6 +389,8 @@ TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
   (void)runner.run(nullptr, 1);
   ASSERT_GT(total_n, 0.0);
   const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
-  EXPECT_GE(o.friction * grip_n / total_n, std::tan(th))
-      << "slope " << o.slope_deg << ", friction " << o.friction << ": the wheel and the feet carry " << grip_n / total_n;
+  EXPECT_LE(1.0 - grip_n / total_n, 0.3) << "slope " << o.slope_deg << ", friction " << o.friction;
+  EXPECT_GE(o.friction * grip_n / total_n, 1.1 * std::tan(th))
+      << "slope " << o.slope_deg << ", friction " << o.friction << ": the wheel and the feet carry "
+      << grip_n / total_n;
 }
