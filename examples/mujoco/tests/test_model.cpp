@@ -4,8 +4,8 @@
 // fk() for random in-limit joint angles, and MuJoCo's centre of mass the library's centre_of_mass().
 // The oracle is MuJoCo's, written independently of this library. Also: an inclined floor is where
 // ModelOptions::floor_rotation puts it, CourseTracker's progress along out-and-back courses, exp3's and exp4's
-// slip compensation on a plant that slips, and exp4's friction check's load share against MuJoCo's contact
-// forces.
+// slip compensation on a plant that slips, exp4's friction check's load share against MuJoCo's contact
+// forces, and the load its legs carry where that friction is not there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -339,10 +339,10 @@ TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
 // incline in 12-15 deg and a friction in 0.5-0.55 (the legs mode there: the drive with the feet lifted needs
 // 0.57-0.75 with its margin). With the feet lifted the passive wheels carry 54-57 %, standing unpressed 47 % at 15
 // deg: both fail the first bound. Also: nothing in exp4's stated ranges (0-15 deg, friction 0.5-1.2) is refused (40
-// random builds). 6 s.
+// random builds). 5 s.
 TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
 #ifdef ARMS_SANITIZED_BUILD
-  GTEST_SKIP() << "a closed-loop exp4 run (6 s in Release): not in the sanitizer build";
+  GTEST_SKIP() << "a closed-loop exp4 run (5 s in Release): not in the sanitizer build";
 #endif
   std::mt19937_64 rng(arms::test::kSeed + 1913);
   std::uniform_real_distribution<double> any_slope(0.0, 15.0), any_friction(0.5, 1.2);
