@@ -338,18 +338,25 @@ struct PressControl {
   double extra = 0.0, last_t = 0.0;
   int wheel = -1;  ///< the wheel's actuator
 
-  void apply(World& w, double t, robot::RobotCommand<double>& c) noexcept {
+  //! The extra press, m, at run time t (s, called every trajectory period), `wheel_torque` the wheel's servo
+  //! command now (N m, > 0 braking against the slope).
+  double update(double t, double wheel_torque) noexcept {
     const double dt = t - last_t;
     last_t = t;
-    if (wheel < 0) wheel = mj_name2id(w.model(), mjOBJ_ACTUATOR, "theta_w");
-    if (t > start && t < stop && wheel >= 0) {
-      const double rate = std::clamp(gain * w.data()->ctrl[wheel], -max_rate, max_rate);
+    if (t > start && t < stop && std::isfinite(wheel_torque)) {
+      const double rate = std::clamp(gain * wheel_torque, -max_rate, max_rate);
       extra = std::clamp(extra + rate * dt, -max_extra, max_extra);
     } else if (t >= stop && extra < 0.0) {
       extra = std::min(0.0, extra + max_rate * dt);  // at rest the planned press holds (it unloads the passive wheels)
     }
-    c.arm2.z() -= extra;
-    c.arm3.z() -= extra;
+    return extra;
+  }
+  //! update() on the wheel's command in `w`, the feet of `c` pressed by it.
+  void apply(World& w, double t, robot::RobotCommand<double>& c) noexcept {
+    if (wheel < 0) wheel = mj_name2id(w.model(), mjOBJ_ACTUATOR, "theta_w");
+    const double d = update(t, wheel >= 0 ? w.data()->ctrl[wheel] : 0.0);
+    c.arm2.z() -= d;
+    c.arm3.z() -= d;
   }
 };
 

@@ -8,7 +8,9 @@
 // forces, and the load its legs carry where that friction is not there.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -329,6 +331,54 @@ TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
     const double t_mid = e.scenario.end_time() - 3.5;  // scenario time, mid-way through the last second of the cruise
     (void)arms::mujoco::detail::drive_friction_needed(e.scenario, t_mid, th, 0.225, &share);
     EXPECT_NEAR(wheel_n / total_n, share, 0.02) << "slope " << o.slope_deg;
+  }
+}
+
+// PressControl (exp4's legs mode: the feet's press closed on the wheel's torque) on 40 random torque histories
+// (a random mean braking or pushing, noise, now and then NaN) and random periods: at every period the extra press
+// within +-max_extra and its change within max_rate dt, none before the cruise, after it only back up towards the
+// planned press (never lower, at least 0 once max_extra / max_rate has passed). And against the closed form: a
+// constant torque tau through a cruise of length T leaves min(max_extra, min(gain tau, max_rate) T).
+TEST(PressControl, StaysWithinItsBoundsAndIntegratesTheWheelTorque) {
+  std::mt19937_64 rng(arms::test::kSeed + 2024);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    arms::mujoco::detail::PressControl p;
+    p.start = 1.0 + 4.0 * u01(rng);
+    p.stop = p.start + 1.0 + 3.0 * u01(rng);
+    const bool constant = trial % 4 == 0;
+    const double mean = 6.0 * u01(rng) - 3.0, noise = constant ? 0.0 : 2.0 * u01(rng);
+    std::normal_distribution<double> n(mean, noise > 0.0 ? noise : 1e-12);
+    double t = 0.0, previous = 0.0, at_stop = 0.0;
+    bool stopped = false;
+    while (t < p.stop + 2.0) {
+      const double dt = 0.0005 + 0.002 * u01(rng);
+      t += dt;
+      const double tau = constant ? mean : (u01(rng) < 0.001 ? std::numeric_limits<double>::quiet_NaN() : n(rng));
+      const double d = p.update(t, tau);
+      ASSERT_TRUE(std::isfinite(d)) << "trial " << trial << " t " << t;
+      EXPECT_LE(std::fabs(d), p.max_extra + 1e-15);
+      EXPECT_LE(std::fabs(d - previous), p.max_rate * dt + 1e-15) << "trial " << trial << " t " << t;
+      if (t <= p.start) {
+        EXPECT_EQ(d, 0.0);
+      }
+      if (t >= p.stop) {
+        if (!stopped) at_stop = previous;
+        stopped = true;
+        EXPECT_GE(d, previous - 1e-18);                 // only back up
+        EXPECT_LE(d, std::max(at_stop, 0.0) + 1e-18);  // never past the planned press from below, a harder one held
+        if (t >= p.stop + p.max_extra / p.max_rate + 0.01) {
+          EXPECT_GE(d, 0.0);
+        }
+      }
+      previous = d;
+    }
+    if (constant) {
+      // The cruise's first and last periods are partial: within two periods' change of the closed form.
+      const double rate = std::min(p.gain * std::fabs(mean), p.max_rate);
+      const double expected = std::copysign(std::min(p.max_extra, rate * (p.stop - p.start)), mean);
+      EXPECT_NEAR(at_stop, expected, p.max_rate * 0.005 + 1e-12) << "trial " << trial << " tau " << mean;
+    }
   }
 }
 
