@@ -327,9 +327,10 @@ inline double drive_friction_needed(const motion::Scenario& scenario, double t, 
 //! torque, dd/dt = gain tau (braking: press harder, the feet take more of the brake; pushing: less), bounded to
 //! +-`max_extra` and `max_rate`, held before the cruise (at rest the feet's static friction holds, the torque says
 //! nothing about the sliding balance) and after it back to at least the planned press at `max_rate` (left lower,
-//! the passive wheels took the load back at rest and the robot slid 3 cm down at friction 0.5, masses x0.8). About 1.4 Nm per mm of press (0.5 mm moved the feet's share of the load by
-//! 25 %, at 15 deg): the gain 2.4 mm/(Nm s) settles in about 0.3 s. The torque is the wheel's servo command, which
-//! the robot's controller has.
+//! the passive wheels took the load back at rest and the robot slid 3 cm down at friction 0.5, masses x0.8). About
+//! 1.8 Nm per mm of press (0.5 mm moved the feet's share of the 12.5 kg robot's load by 25 % at 15 deg: at friction
+//! 0.5, 15 N more brake, 0.9 Nm at the wheel's rim), so the gain 2.4 mm/(Nm s) settles with a time constant of about
+//! 0.25 s. The torque is the wheel's servo command, which the robot's controller has.
 struct PressControl {
   double start = 0.0, stop = 0.0;  ///< run time of the cruise, s
   double gain = 2.4e-3;            ///< m / (N m s)
@@ -454,7 +455,7 @@ inline bool build_exp4(const RunOptions& o, Experiment& e, std::string& error) {
   // legs: the grip of the wheel and the feet, the passive wheels unloaded: mu >= tan(theta) + a_max / (g cos(theta)).
   const double mu_legs = std::tan(th) + a_max / (9.81 * std::cos(th));
   constexpr double kWalkPress = 0.002, kDragPress = 0.0005;  // m: the feet commanded into the ground (see above)
-  double t_drag = 0.0;  // legs: the drive's start, scenario time after the walk
+  double t_drag = 0.0;                                       // legs: the drive's start, scenario time after the walk
   if (legs) {
     if (!(o.friction >= kFrictionMargin * mu_legs)) {
       char buf[320];

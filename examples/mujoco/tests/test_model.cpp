@@ -365,7 +365,7 @@ TEST(PressControl, StaysWithinItsBoundsAndIntegratesTheWheelTorque) {
       if (t >= p.stop) {
         if (!stopped) at_stop = previous;
         stopped = true;
-        EXPECT_GE(d, previous - 1e-18);                 // only back up
+        EXPECT_GE(d, previous - 1e-18);                // only back up
         EXPECT_LE(d, std::max(at_stop, 0.0) + 1e-18);  // never past the planned press from below, a harder one held
         if (t >= p.stop + p.max_extra / p.max_rate + 0.01) {
           EXPECT_GE(d, 0.0);
@@ -440,7 +440,6 @@ TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
   ASSERT_GT(total_n, 0.0);
   const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
   EXPECT_LE(1.0 - grip_n / total_n, 0.3) << "slope " << o.slope_deg << ", friction " << o.friction;
-  EXPECT_GE(o.friction * grip_n / total_n, 1.1 * std::tan(th))
-      << "slope " << o.slope_deg << ", friction " << o.friction << ": the wheel and the feet carry "
-      << grip_n / total_n;
+  EXPECT_GE(o.friction * grip_n / total_n, 1.1 * std::tan(th)) << "slope " << o.slope_deg << ", friction " << o.friction
+                                                               << ": the wheel and the feet carry " << grip_n / total_n;
 }
