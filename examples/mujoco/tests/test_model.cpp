@@ -4,11 +4,13 @@
 // fk() for random in-limit joint angles, and MuJoCo's centre of mass the library's centre_of_mass().
 // The oracle is MuJoCo's, written independently of this library. Also: an inclined floor is where
 // ModelOptions::floor_rotation puts it, CourseTracker's progress along out-and-back courses, exp3's and exp4's
-// slip compensation on a plant that slips, and exp4's friction check's load share against MuJoCo's contact
-// forces.
+// slip compensation on a plant that slips, exp4's friction check's load share against MuJoCo's contact
+// forces, and the load its legs carry where that friction is not there.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -330,4 +332,114 @@ TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
     (void)arms::mujoco::detail::drive_friction_needed(e.scenario, t_mid, th, 0.225, &share);
     EXPECT_NEAR(wheel_n / total_n, share, 0.02) << "slope " << o.slope_deg;
   }
+}
+
+// PressControl (exp4's legs mode: the feet's press closed on the wheel's torque) on 40 random torque histories
+// (a random mean braking or pushing, noise, now and then NaN) and random periods: at every period the extra press
+// within +-max_extra and its change within max_rate dt, none before the cruise, after it only back up towards the
+// planned press (never lower, at least 0 once max_extra / max_rate has passed). And against the closed form: a
+// constant torque tau through a cruise of length T leaves min(max_extra, min(gain tau, max_rate) T).
+TEST(PressControl, StaysWithinItsBoundsAndIntegratesTheWheelTorque) {
+  std::mt19937_64 rng(arms::test::kSeed + 2024);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    arms::mujoco::detail::PressControl p;
+    p.start = 1.0 + 4.0 * u01(rng);
+    p.stop = p.start + 1.0 + 3.0 * u01(rng);
+    const bool constant = trial % 4 == 0;
+    const double mean = 6.0 * u01(rng) - 3.0, noise = constant ? 0.0 : 2.0 * u01(rng);
+    std::normal_distribution<double> n(mean, noise > 0.0 ? noise : 1e-12);
+    double t = 0.0, previous = 0.0, at_stop = 0.0;
+    bool stopped = false;
+    while (t < p.stop + 2.0) {
+      const double dt = 0.0005 + 0.002 * u01(rng);
+      t += dt;
+      const double tau = constant ? mean : (u01(rng) < 0.001 ? std::numeric_limits<double>::quiet_NaN() : n(rng));
+      const double d = p.update(t, tau);
+      ASSERT_TRUE(std::isfinite(d)) << "trial " << trial << " t " << t;
+      EXPECT_LE(std::fabs(d), p.max_extra + 1e-15);
+      EXPECT_LE(std::fabs(d - previous), p.max_rate * dt + 1e-15) << "trial " << trial << " t " << t;
+      if (t <= p.start) {
+        EXPECT_EQ(d, 0.0);
+      }
+      if (t >= p.stop) {
+        if (!stopped) at_stop = previous;
+        stopped = true;
+        EXPECT_GE(d, previous - 1e-18);                // only back up
+        EXPECT_LE(d, std::max(at_stop, 0.0) + 1e-18);  // never past the planned press from below, a harder one held
+        if (t >= p.stop + p.max_extra / p.max_rate + 0.01) {
+          EXPECT_GE(d, 0.0);
+        }
+      }
+      previous = d;
+    }
+    if (constant) {
+      // The cruise's first and last periods are partial: within two periods' change of the closed form.
+      const double rate = std::min(p.gain * std::fabs(mean), p.max_rate);
+      const double expected = std::copysign(std::min(p.max_extra, rate * (p.stop - p.start)), mean);
+      EXPECT_NEAR(at_stop, expected, p.max_rate * 0.005 + 1e-12) << "trial " << trial << " tau " << mean;
+    }
+  }
+}
+
+// exp4 below the friction the drive with the feet lifted needs: the legs carry the torso, so the passive wheels
+// (rolling freely) carry little of the normal load and the contacts that grip along the slope (the braked wheel and
+// the pressed feet) enough that their friction cone holds the robot with the check's margin: mu (N_wheel + N_feet) / N
+// >= 1.1 tan(theta). MuJoCo's contact forces, averaged over the last 1 s of the drive down's cruise, at a random
+// incline in 12-15 deg and a friction in 0.5-0.55 (the legs mode there: the drive with the feet lifted needs
+// 0.57-0.75 with its margin). With the feet lifted the passive wheels carry 54-57 %, standing unpressed 47 % at 15
+// deg: both fail the first bound. Also: nothing in exp4's stated ranges (0-15 deg, friction 0.5-1.2) is refused (40
+// random builds). 5 s.
+TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
+#ifdef ARMS_SANITIZED_BUILD
+  GTEST_SKIP() << "a closed-loop exp4 run (5 s in Release): not in the sanitizer build";
+#endif
+  std::mt19937_64 rng(arms::test::kSeed + 1913);
+  std::uniform_real_distribution<double> any_slope(0.0, 15.0), any_friction(0.5, 1.2);
+  for (int trial = 0; trial < 40; ++trial) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp4";
+    o.slope_deg = trial == 0 ? 15.0 : any_slope(rng);
+    o.friction = trial == 0 ? 0.5 : any_friction(rng);
+    arms::mujoco::Experiment e;
+    std::string error;
+    EXPECT_TRUE(arms::mujoco::build_experiment(o, e, error))
+        << o.slope_deg << " deg, friction " << o.friction << ": " << error;
+  }
+  arms::mujoco::RunOptions o;
+  o.experiment = "exp4";
+  o.slope_deg = std::uniform_real_distribution<double>(12.0, 15.0)(rng);
+  o.friction = std::uniform_real_distribution<double>(0.5, 0.55)(rng);
+  o.render = false;
+  arms::mujoco::Experiment e;
+  std::string error;
+  ASSERT_TRUE(arms::mujoco::build_experiment(o, e, error)) << error;
+  ASSERT_NE(e.terrain.find("feet on the ground"), std::string::npos) << e.terrain;
+  // The drive's cruise in run time (after the lead-in): it ends 3 s before the scenario (the ramp-down, the steer-out
+  // and the hold, 1 s each); the last 1 s of it.
+  const double t_end_cruise = e.lead_in + (e.scenario.end_time() - e.scenario.start_time()) - 3.0;
+  double grip_n = 0.0, total_n = 0.0;
+  e.hook = [&](arms::mujoco::World& w, double t) {
+    if (t < t_end_cruise - 1.0 || t > t_end_cruise) return;
+    const mjModel* m = w.model();
+    const mjData* d = w.data();
+    for (int i = 0; i < d->ncon; ++i) {
+      double f[6];
+      mj_contactForce(m, d, i, f);
+      const int g = d->contact[i].geom1 == 0 ? d->contact[i].geom2 : d->contact[i].geom1;
+      const std::string body = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+      total_n += f[0];
+      if (body.rfind("passive_wheel", 0) != 0) grip_n += f[0];
+    }
+  };
+  arms::mujoco::RunOptions run = o;
+  run.duration = t_end_cruise + 0.01;
+  arms::mujoco::Runner runner(run, e);
+  ASSERT_TRUE(runner.setup(error)) << error;
+  (void)runner.run(nullptr, 1);
+  ASSERT_GT(total_n, 0.0);
+  const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
+  EXPECT_LE(1.0 - grip_n / total_n, 0.3) << "slope " << o.slope_deg << ", friction " << o.friction;
+  EXPECT_GE(o.friction * grip_n / total_n, 1.1 * std::tan(th)) << "slope " << o.slope_deg << ", friction " << o.friction
+                                                               << ": the wheel and the feet carry " << grip_n / total_n;
 }
