@@ -3,7 +3,8 @@
 // (docs/simulation.md).
 //
 //   arms_sim --experiment NAME --output-dir DIR [--duration S] [--mass-scale X] [--payload-kg X]
-//            [--friction MU] [--trajectory-mode paper|no-overshoot] [--seed N] [--no-render] [--help]
+//            [--friction MU] [--trajectory-mode paper|no-overshoot] [--seed N] [--slope-deg X] [--step-mm H]
+//            [--block-seed N] [--block-height-mm H] [--no-render] [--help]
 //
 // Writes DIR/arms.xml (the model, loadable in MuJoCo's viewer), DIR/summary.json, DIR/log.csv,
 // DIR/NAME.png (through plot_sim.py and Debian's matplotlib; skipped with a warning without it) and
@@ -34,7 +35,7 @@ using arms::mujoco::RunOptions;
 
 constexpr const char* kUsage =
     "usage: arms_sim --experiment NAME --output-dir DIR [options]\n"
-    "  --experiment NAME        stand, exp2, exp3, exp6, exp4 or exp7 (those built: see docs/simulation.md)\n"
+    "  --experiment NAME        stand, exp2, exp3, exp6, exp4, exp5 or exp7 (those built: see docs/simulation.md)\n"
     "  --output-dir DIR         where summary.json, log.csv, arms.xml and the figures go (created)\n"
     "  --duration S             cut the scenario short after S seconds (>= 0)\n"
     "  --mass-scale X           every link mass times X (0.1..10, default 1)\n"
@@ -45,6 +46,8 @@ constexpr const char* kUsage =
     "                           up to 2 mm (default 1; 0: no perturbation)\n"
     "  --slope-deg X            exp4: the incline, deg (0..15, default 10); exp7: the lawn's (0..10, default 8)\n"
     "  --step-mm H              exp7: the step's height, mm (40..80, default 80)\n"
+    "  --block-seed N           exp5: the block layout, any integer 0..2^63-1 (default 1)\n"
+    "  --block-height-mm H      exp5: the tallest block, mm (20..60, default 50)\n"
     "  --no-render              no filmstrip\n"
     "  --help                   this text\n";
 
@@ -131,6 +134,17 @@ int parse(int argc, char** argv, RunOptions& o) {
       r = number("--slope-deg", 0.0, 15.0, o.slope_deg);
     } else if (arg == "--step-mm") {
       r = number("--step-mm", 40.0, 80.0, o.step_mm);
+    } else if (arg == "--block-seed") {
+      if (!take("--block-seed")) return bad("--block-seed needs a value");
+      std::int64_t seed = -1;
+      const char* end = value.data() + value.size();
+      const auto res = std::from_chars(value.data(), end, seed);
+      if (value.empty() || res.ec != std::errc() || res.ptr != end || seed < 0) {
+        return bad("--block-seed: '" + value + "' is not an integer in [0, 2^63-1]");
+      }
+      o.block_seed = seed;
+    } else if (arg == "--block-height-mm") {
+      r = number("--block-height-mm", 20.0, 60.0, o.block_height_mm);
     } else if (arg == "--no-render") {
       if (has_value) return bad("--no-render takes no value");
       o.render = false;
@@ -146,6 +160,8 @@ int parse(int argc, char** argv, RunOptions& o) {
   }
   if (!std::isnan(o.slope_deg) && o.experiment == "exp7" && o.slope_deg > 10.0) return bad("--slope-deg: exp7's lawn is 0..10");
   if (!std::isnan(o.step_mm) && o.experiment != "exp7") return bad("--step-mm applies to exp7 only");
+  if (o.block_seed >= 0 && o.experiment != "exp5") return bad("--block-seed applies to exp5 only");
+  if (!std::isnan(o.block_height_mm) && o.experiment != "exp5") return bad("--block-height-mm applies to exp5 only");
   return -1;
 }
 

@@ -55,6 +55,9 @@ struct RunOptions {
   double slope_deg = std::numeric_limits<double>::quiet_NaN();
   //! exp7's step height, mm (NaN: its default, 80; arms_sim refuses it for the other experiments).
   double step_mm = std::numeric_limits<double>::quiet_NaN();
+  //! exp5's block layout seed (< 0: its default, 1) and tallest block, mm (NaN: its default, 50).
+  std::int64_t block_seed = -1;
+  double block_height_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! A planned torso pose in the ground plane at time t.

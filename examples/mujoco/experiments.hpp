@@ -17,12 +17,13 @@
 #include <vector>
 
 #include "arms/motion.hpp"
+#include "mujoco/exp5.hpp"
 #include "mujoco/experiment.hpp"
 #include "mujoco/terrain.hpp"
 
 namespace arms::mujoco {
 
-inline constexpr std::array<std::string_view, 6> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4", "exp7"}};
+inline constexpr std::array<std::string_view, 7> kExperimentNames = {{"stand", "exp2", "exp3", "exp6", "exp4", "exp7", "exp5"}};
 
 //! stand: stand up on Arms 1-3 from the resting pose, hold 2 s, stand down.
 inline bool build_stand(const RunOptions&, Experiment& e, std::string& error) {
@@ -410,6 +411,7 @@ inline bool build_experiment(const RunOptions& o, Experiment& e, std::string& er
   if (o.experiment == "exp6") return build_exp6(o, e, error);
   if (o.experiment == "exp4") return build_exp4(o, e, error);
   if (o.experiment == "exp7") return build_exp7(o, e, error);
+  if (o.experiment == "exp5") return build_exp5(o, e, error);
   error = "unknown experiment '" + o.experiment + "'";
   return false;
 }

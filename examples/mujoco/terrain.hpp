@@ -86,12 +86,14 @@ struct StepLawn {
 //! Which contacts support the robot during a segment.
 enum SupportBits : std::uint8_t { kWheel = 1, kFoot2 = 2, kFoot3 = 4, kPassive = 8, kAll = 15 };
 
-//! Plans keyframes on a StepLawn (file comment). Errors (an unreachable keyframe) end the plan: ok() false.
-class TerrainPlanner {
+//! Plans keyframes on a terrain (file comment): a StepLawn, or any type with the same ground(x) and
+//! sphere_centre_z(x, r) (blocks.hpp). Errors (an unreachable keyframe) end the plan: ok() false.
+template <class Terrain>
+class BasicTerrainPlanner {
  public:
   using State = motion::KeyframeBuilder::State;
 
-  TerrainPlanner(const StepLawn& terrain, const motion::Stance& stance)
+  BasicTerrainPlanner(const Terrain& terrain, const motion::Stance& stance)
       : g_(terrain), stance_(stance), b_(model_), masses_(robot::arms_mass_properties(model_.body)) {
     st_ = b_.home(stance_);
     wheel_dx_ = stance_.wheel_x;
@@ -373,7 +375,7 @@ class TerrainPlanner {
     masks_.push_back(mask);
   }
 
-  StepLawn g_;
+  Terrain g_;
   motion::Stance stance_;
   motion::RobotModel model_{};
   motion::KeyframeBuilder b_;
@@ -389,5 +391,8 @@ class TerrainPlanner {
   std::vector<double> times_, xs_, pitches_;
   std::vector<std::uint8_t> masks_;
 };
+
+//! The planner on exp7's step and lawn.
+using TerrainPlanner = BasicTerrainPlanner<StepLawn>;
 
 }  // namespace arms::mujoco

@@ -1,0 +1,309 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! exp5 (the paper's Exp. 5, block terrain) for arms_sim: the field of blocks (blocks.hpp) and the
+//! static crawl planned over it with the layout known (terrain.hpp's BasicTerrainPlanner).
+//!
+//! ## The crawl (BlockCrawl)
+//! No contact rolls over a block's edge: the wheel (r = 6 cm) and the passive wheels (r = 5 cm) cannot
+//! climb a face of 2-6 cm, and the wheel would slip on it. Every contact is set down on a flat spot of a
+//! top (Blocks::rests_flat(), a margin kept for the open loop) and held there while the others move; the
+//! torso is level, its height set by the passive wheels resting on the top under them. One cycle:
+//!   1. the feet step forward, one at a time, to x_B 0.17-0.24 m (ahead of the centre of mass, x_B about
+//!      0.13 m), the wheel, the passive wheels and the other foot supporting;
+//!   2. Arm 1 swings its wheel forward over the blocks to the farthest flat spot it reaches, the feet
+//!      and the passive wheels supporting (the centre of mass behind the feet by 4-11 cm);
+//!   3. the feet step back to x_B 0-0.09 m (behind the centre of mass);
+//!   4. Arms 2 and 3 and Arm 1 lift the torso until the passive wheels clear the tops ahead by 1.5 cm,
+//!      push it forward over the fixed feet and wheel (the support the wheel and the feet, the centre of
+//!      mass ahead of the feet' line by at least 4 cm) and set the passive wheels down on the farthest
+//!      flat spot the arms reach.
+//! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
+//! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
+//! way), at the commanded points and at the feet raised by their radius as the runner commands them, so
+//! the greedy choices never ask for an unreachable keyframe; static stability over the recorded support
+//! is checked at every 0.5 ms sample of the finished scenario (BasicTerrainPlanner::check_stability).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "arms/kinematics.hpp"
+#include "arms/motion.hpp"
+#include "arms/robot.hpp"
+#include "mujoco/blocks.hpp"
+#include "mujoco/experiment.hpp"
+#include "mujoco/terrain.hpp"
+
+namespace arms::mujoco {
+
+namespace detail {
+
+//! The crawl over a Blocks field (file comment).
+class BlockCrawl {
+ public:
+  using Planner = BasicTerrainPlanner<Blocks>;
+  using State = Planner::State;
+
+  BlockCrawl(const Blocks& field, const motion::Stance& stance)
+      : f_(field), p_(field, stance), body_(model_.body), masses_(robot::arms_mass_properties(model_.body)) {}
+
+  [[nodiscard]] Planner& planner() noexcept { return p_; }
+  [[nodiscard]] bool ok() const noexcept { return ok_ && p_.ok(); }
+  [[nodiscard]] const std::string& message() const noexcept { return message_.empty() ? p_.message() : message_; }
+
+  //! Arms 1-3 reach `st` on their nominal branches with kMargin from every limit (file comment).
+  [[nodiscard]] bool reachable(const State& st) const {
+    for (int raised = 0; raised < 2; ++raised) {
+      kinematics::GroundContacts<double> c;
+      c.wheel = st.wheel_contact;
+      c.wheel_heading = st.wheel_heading;
+      c.foot2 = st.foot2;
+      c.foot3 = st.foot3;
+      if (raised == 1) {
+        c.foot2.z() += Planner::kFootRadius;
+        c.foot3.z() += Planner::kFootRadius;
+      }
+      const auto r = body_.torso_ik(st.pose, c, motion::nominal_joints());
+      for (std::size_t a = 0; a < 3; ++a) {
+        if (r.arm_status[a] != kinematics::IkStatus::kOk) return false;
+      }
+      for (std::size_t j = 0; j < 9; ++j) {
+        const robot::JointSpec& s = robot::kArmsJoints[j];
+        const double q = r.q[static_cast<Eigen::Index>(j)];
+        if (q < s.limits.angle_min + kMargin || q > s.limits.angle_max - kMargin) return false;
+      }
+      if (std::fabs(r.q[2]) > 1.0 || r.q[5] < 0.2 || r.q[8] < 0.2) return false;  // the nominal branches
+    }
+    return true;
+  }
+
+  //! Crawls until the torso is at x >= target (file comment); false when no step is possible.
+  bool cross(double target) {
+    for (int cycle = 0; cycle < 60 && ok() && p_.torso_x() < target - 1e-9; ++cycle) {
+      if (!feet_to(0.17, 0.24, 0.19) || !wheel_forward() || !feet_to(0.0, 0.09, 0.08) || !shift(target)) return false;
+    }
+    return ok();
+  }
+
+  //! Steps each foot not yet in x_B [lo, hi] (torso frame, from the torso x) to the flat spot there
+  //! nearest x_B = pref (feet 3 then 2), along a swing_path().
+  bool feet_to(double lo, double hi, double pref) {
+    for (int which : {3, 2}) {
+      const State& st = p_.state();
+      const double xt = p_.torso_x();
+      const Eigen::Vector3d now = which == 2 ? st.foot2 : st.foot3;
+      const double rel = now.x() - xt;
+      if (rel >= lo && rel <= hi && f_.rests_flat(now.x(), Planner::kFootRadius, kFootMargin)) continue;
+      double best = std::numeric_limits<double>::quiet_NaN();
+      Swing best_swing;
+      for (double x = xt + lo; x <= xt + hi + 1e-9; x += 0.002) {
+        if (!f_.rests_flat(x, Planner::kFootRadius, kFootMargin)) continue;
+        if (!std::isnan(best) && std::fabs(x - xt - pref) >= std::fabs(best - xt - pref)) continue;
+        const Swing w = swing_path(which, p_.foot_on_ground(x, now.y()));
+        if (std::isnan(w.lift)) continue;
+        best = x;
+        best_swing = w;
+      }
+      if (std::isnan(best)) return fail("no flat spot for foot " + std::to_string(which), xt);
+      swing(which, p_.foot_on_ground(best, now.y()), best_swing, kFootSwing);
+    }
+    return true;
+  }
+
+  //! Swings the wheel to the farthest flat spot ahead that Arm 1 reaches along a swing_path() and from
+  //! which the torso can rise for the push (shift()).
+  bool wheel_forward() {
+    const State st = p_.state();
+    const double xt = p_.torso_x(), r = model_.body.arm1.wheel_radius;
+    for (double x = xt + 0.60; x > st.wheel_contact.x() + 0.02; x -= 0.002) {
+      if (!f_.rests_flat(x, r, kWheelMargin)) continue;
+      const Eigen::Vector3d land = p_.wheel_on_ground(x);
+      State raised = st;
+      raised.wheel_contact = land;
+      raised.pose.height = raised_height(xt, xt + 0.1);
+      if (!reachable(raised)) continue;
+      const Swing w = swing_path(1, land);
+      if (std::isnan(w.lift)) continue;
+      swing(1, land, w, kWheelSwing);
+      return true;
+    }
+    return fail("no flat spot ahead for the wheel", xt);
+  }
+
+  //! Lifts the torso (the passive wheels 1.5 cm over the tops on their way), moves it forward to the
+  //! farthest torso x (at most target + 0.05 m) where the passive wheels rest flat and the arms reach,
+  //! sets it down there.
+  bool shift(double target) {
+    const State st = p_.state();
+    const double xt = p_.torso_x();
+    const robot::PassiveWheels& pw = masses_.passive;
+    for (double x = std::min(xt + 0.25, target + 0.05); x > xt + 0.01; x -= 0.002) {
+      if (!f_.rests_flat(x + pw.axle_x, pw.radius, kPassiveMargin)) continue;
+      const double lifted = raised_height(xt, x);
+      bool all = true;
+      for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+        State s = st;
+        s.pose.x = xt + w * (x - xt);
+        s.pose.height = lifted;
+        all = all && reachable(s);
+      }
+      State s = st;
+      s.pose.x = x;
+      s.pose.height = p_.rest_height(x);
+      if (!all || !reachable(s)) continue;
+      s.wheel_contact.z() += kSwingLift;  // the next cycle's wheel swing starts there
+      if (!reachable(s)) continue;
+      p_.shift_torso(xt, lifted, kLift);
+      p_.shift_torso(x, lifted, kPush);
+      p_.shift_torso(x, p_.rest_height(x), kLift);
+      return true;
+    }
+    return fail("no flat spot for the passive wheels", xt);
+  }
+
+  //! The torso height that keeps the passive wheels kClearance over every top between torso x a and b.
+  [[nodiscard]] double raised_height(double a, double b) const noexcept {
+    const robot::PassiveWheels& pw = masses_.passive;
+    const double top = f_.highest(std::min(a, b) + pw.axle_x - pw.radius, std::max(a, b) + pw.axle_x + pw.radius);
+    return std::max({top + pw.radius - pw.axle_z + kClearance, p_.rest_height(a) + kClearance,
+                     p_.rest_height(b) + kClearance});
+  }
+
+  static constexpr double kMargin = 0.04;          ///< rad, from every angle limit
+  static constexpr double kFootMargin = 0.01;      ///< m, the foot's flat spot, either side
+  static constexpr double kWheelMargin = 0.008;    ///< m
+  static constexpr double kPassiveMargin = 0.01;   ///< m
+  static constexpr double kClearance = 0.015;      ///< m, over the tops in a swing or a lift
+  static constexpr double kSwingLift = 0.01;       ///< m, a swing's first lift, straight up
+  static constexpr double kFootSwing = 0.6;        ///< s
+  static constexpr double kWheelSwing = 0.9;       ///< s
+  static constexpr double kLift = 0.5;             ///< s
+  static constexpr double kPush = 1.0;             ///< s
+
+ private:
+  //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
+  //! `lift`, straight to `top` over `land`, straight down onto it (Swing). The lowest lift, then the
+  //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
+  //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
+  //! of the path (5 on the slanted part); lift NaN when none.
+  struct Swing {
+    double lift = std::numeric_limits<double>::quiet_NaN(), top = 0.0;
+  };
+  [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
+    const State& st = p_.state();
+    const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
+    const double r = which == 1 ? model_.body.arm1.wheel_radius : Planner::kFootRadius;
+    State s = st;
+    Eigen::Vector3d& p = which == 1 ? s.wheel_contact : which == 2 ? s.foot2 : s.foot3;
+    p = land;
+    if (!reachable(s)) return {};
+    for (double l = kSwingLift; l < 0.08; l += 0.005) {
+      const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, l);
+      p = lift;
+      if (!reachable(s)) return {};  // higher lifts reach no better
+      for (double top = std::max(land.z(), lift.z()) + 0.005; top < land.z() + 0.12; top += 0.005) {
+        const Eigen::Vector3d over(land.x(), land.y(), top);
+        bool clear = true, reach = true;
+        for (double w = 0.0; w <= 1.0 + 1e-9 && clear; w += 0.05) {
+          const Eigen::Vector3d c = lift + w * (over - lift);
+          clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift;
+        }
+        if (!clear) continue;
+        for (double w : {0.25, 0.5, 0.75, 1.0}) {
+          p = lift + w * (over - lift);
+          reach = reach && reachable(s);
+        }
+        if (reach) return {l, top};
+      }
+    }
+    return {};
+  }
+  //! The swing of swing_path() in `duration` (0.2 up, 0.5 across, 0.3 down).
+  void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
+    const State& st = p_.state();
+    const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
+    const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, w.lift), over(land.x(), land.y(), w.top);
+    if (which == 1) {
+      p_.wheel_to(lift, 0.2 * duration);
+      p_.wheel_to(over, 0.5 * duration);
+      p_.wheel_to(land, 0.3 * duration);
+      return;
+    }
+    // Planner::swing() with no clearance holds the foot at the lift (its three keyframes there), then
+    // with lift_dx to the landing's x goes slanted to the top over the landing and down onto it.
+    p_.swing(which, lift, 0.2 * duration, 0.0);
+    p_.swing(which, land, 0.8 * duration, w.top - std::max(lift.z(), land.z()), land.x() - lift.x());
+  }
+  bool fail(const std::string& what, double x) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), " (torso at x = %.3f m)", x);
+    message_ = what + buf;
+    ok_ = false;
+    return false;
+  }
+
+  Blocks f_;
+  Planner p_;
+  motion::RobotModel model_{};
+  kinematics::WholeBody<double> body_;
+  robot::MassProperties masses_;
+  bool ok_ = true;
+  std::string message_;
+};
+
+}  // namespace detail
+
+//! exp5 (the paper's Exp. 5): across a field of blocks (--block-seed N, --block-height-mm H, 20-60,
+//! default 50; blocks.hpp) by the static crawl of exp5.hpp, every contact set down on a flat spot of a
+//! top, the torso lifted and pushed forward by Arms 2 and 3 (and Arm 1) with the passive wheels off.
+//! The field starts 2 cm ahead of Arm 1's wheel (8 cm ahead of its contact). Passing adds: the torso gets past the far edge of the
+//! field (x_end + 0.02 m).
+inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
+  e.name = "exp5";
+  const double tallest = (std::isnan(o.block_height_mm) ? 50.0 : o.block_height_mm) * 1e-3;
+  const std::uint64_t seed = o.block_seed < 0 ? 1 : static_cast<std::uint64_t>(o.block_seed);
+  const motion::Stance stance;
+  const double r = robot::arms_arm1<double>().wheel_radius;
+  const Blocks field = make_blocks(seed, tallest, stance.wheel_x + r + 0.02);
+  detail::BlockCrawl crawl(field, stance);
+  // Past the far edge with the passive wheels too, down on the floor behind it.
+  const double target = field.x_end() + 0.15 + 0.06;
+  crawl.cross(target);
+  auto& p = crawl.planner();
+  if (!crawl.ok()) {
+    error = "exp5 scenario: " + crawl.message();
+    return false;
+  }
+  const motion::Generated gen = p.finish();
+  if (!gen.ok()) {
+    error = "exp5 scenario: " + gen.message;
+    return false;
+  }
+  const auto [margin, when] = p.check_stability(gen.scenario);
+  if (!(margin >= motion::kRequiredStabilityMargin)) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "exp5 scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", margin,
+                  motion::kRequiredStabilityMargin, when);
+    error = buf;
+    return false;
+  }
+  e.scenario = gen.scenario;
+  e.stance = stance;
+  e.planned_min_height = stance.height;
+  e.planned = p.planned();
+  e.model.extra_worldbody = field.mjcf(o.friction);
+  char buf[200];
+  std::snprintf(buf, sizeof(buf), "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",
+                static_cast<unsigned long long>(seed), tallest * 1e3, Blocks::kCount, field.x_end() - field.x_start(),
+                field.x_start(), margin);
+  e.terrain = buf;
+  e.reach_x = field.x_end() + 0.02;
+  return true;
+}
+
+}  // namespace arms::mujoco
