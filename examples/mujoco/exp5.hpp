@@ -48,6 +48,10 @@ class BlockCrawl {
  public:
   using Planner = BasicTerrainPlanner<Blocks>;
   using State = Planner::State;
+  //! A swing's straight lift and the height of its top (swing_path()); lift NaN: none.
+  struct Swing {
+    double lift = std::numeric_limits<double>::quiet_NaN(), top = 0.0;
+  };
 
   BlockCrawl(const Blocks& field, const motion::Stance& stance)
       : f_(field), p_(field, stance), body_(model_.body), masses_(robot::arms_mass_properties(model_.body)) {}
@@ -82,12 +86,105 @@ class BlockCrawl {
     return true;
   }
 
-  //! Crawls until the torso is at x >= target (file comment); false when no step is possible.
-  bool cross(double target) {
-    for (int cycle = 0; cycle < 60 && ok() && p_.torso_x() < target - 1e-9; ++cycle) {
-      if (!feet_to(0.17, 0.24, 0.19) || !wheel_forward() || !feet_to(0.0, 0.09, 0.08) || !shift(target)) return false;
+  //! The state of cross()'s search: cycles left to try, the farthest torso x reached and why it stopped.
+  struct Search {
+    int budget = 400;
+    double farthest = -1.0;
+    std::string why;
+  };
+  //! Crawls until the torso is at x >= target (file comment): a depth-first search over the cycles, the
+  //! farthest wheel landing and shift first (greedy), backtracking to the nearer options (kOptions
+  //! each) when a cycle has no way on, at most `search.budget` cycles tried in all. false: no way found
+  //! (c's message says how far it got).
+  static bool cross(BlockCrawl& c, double target, Search& search) {
+    const bool top = search.farthest < 0.0;
+    const bool found = cross_from(c, target, search);
+    if (!found && top) {
+      c.fail("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m: " + search.why,
+             c.p_.torso_x());
     }
-    return ok();
+    return found;
+  }
+
+ private:
+  static bool cross_from(BlockCrawl& c, double target, Search& search) {
+    const double xt = c.p_.torso_x();
+    if (xt >= target - 1e-9) return true;
+    if (xt > search.farthest) search.farthest = xt, search.why.clear();
+    if (--search.budget < 0) return false;
+    BlockCrawl a = c;
+    const auto stop = [&](const std::string& why) {
+      if (xt >= search.farthest && search.why.empty()) search.why = why;
+      return false;
+    };
+    if (!a.feet_to(0.19, 0.25, 0.21)) return stop(a.message());
+    const std::vector<WheelPlan> wheels = a.wheel_options();
+    if (wheels.empty()) return stop("no flat spot ahead for the wheel");
+    for (const WheelPlan& w : wheels) {
+      BlockCrawl b = a;
+      b.apply(w);
+      if (!b.feet_to(0.0, 0.09, 0.08)) {
+        stop(b.message());
+        continue;
+      }
+      const std::vector<double> shifts = b.shift_options(target);
+      if (shifts.empty()) stop("no flat spot reachable for the passive wheels");
+      for (double x : shifts) {
+        BlockCrawl d = b;
+        d.apply_shift(x);
+        if (!d.ok()) continue;
+        if (cross_from(d, target, search)) {
+          c = std::move(d);
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ public:
+  //! The passive wheels' axle in the ground frame relative to the torso origin at nose-up `pitch`.
+  [[nodiscard]] Eigen::Vector3d axle(double pitch) const noexcept {
+    kinematics::TorsoPose<double> pose;
+    pose.pitch = -pitch;
+    return pose.rotation() * Eigen::Vector3d(masses_.passive.axle_x, 0.0, masses_.passive.axle_z);
+  }
+  //! The nose-up pitch of the terrain between the passive wheels' and the wheel's contacts of `st` (the
+  //! torso pitched about the axle to it: the torso parallel to that line).
+  [[nodiscard]] double terrain_pitch(const State& st) const noexcept {
+    const Eigen::Vector3d a = axle(-st.pose.pitch);
+    const double xp = st.pose.x + a.x(), zp = st.pose.height + a.z() - masses_.passive.radius;
+    const Eigen::Vector3d& w = st.wheel_contact;
+    return std::atan2(w.z() - zp, w.x() - xp);
+  }
+  //! `st` pitched nose-up to `pitch` about the passive wheels' axle (BasicTerrainPlanner::pitch_up()).
+  [[nodiscard]] State pitched(const State& st, double pitch) const noexcept {
+    State s = st;
+    const Eigen::Vector3d g = st.pose.translation() + axle(-st.pose.pitch);
+    const Eigen::Vector3d t = g - axle(pitch);
+    s.pose.pitch = -pitch;
+    s.pose.x = t.x();
+    s.pose.height = t.z();
+    return s;
+  }
+  //! `st` (resting) pitched about the axle to the terrain's pitch, or 3/4 or 1/2 of the way there, the
+  //! first the arms reach (else `st`): Arm 1's wheel kept near its nominal height below the torso
+  //! wherever the blocks put it.
+  [[nodiscard]] State settled(const State& st) const {
+    const double target = terrain_pitch(st);
+    for (double f : {1.0, 0.75, 0.5}) {
+      const State s = pitched(st, -st.pose.pitch + f * (target + st.pose.pitch));
+      if (reachable(s)) return s;
+    }
+    return st;
+  }
+  //! Pitches the torso to settled().
+  void repitch() {
+    const State& st = p_.state();
+    const State s = settled(st);
+    if (std::fabs(s.pose.pitch - st.pose.pitch) < 1e-6) return;
+    const Eigen::Vector3d wheel = st.wheel_contact;
+    p_.pitch_up(-s.pose.pitch, kRepitch, false, wheel);
   }
 
   //! Steps each foot not yet in x_B [lo, hi] (torso frame, from the torso x) to the flat spot there
@@ -115,36 +212,81 @@ class BlockCrawl {
     return true;
   }
 
-  //! Swings the wheel to the farthest flat spot ahead that Arm 1 reaches along a swing_path() and from
-  //! which the torso can rise for the push (shift()).
-  bool wheel_forward() {
-    const State st = p_.state();
-    const double xt = p_.torso_x(), r = model_.body.arm1.wheel_radius;
-    for (double x = xt + 0.60; x > st.wheel_contact.x() + 0.02; x -= 0.002) {
+  //! The farthest flat spot ahead of the wheel of `st` that Arm 1 reaches along a swing_path() and from
+  //! which the torso can rise for the push (shift()): its x (NaN: none) and the swing.
+  [[nodiscard]] double wheel_landing(const State& st, Swing& swing,
+                                     double below = std::numeric_limits<double>::infinity()) const {
+    const double xt = st.pose.x, r = model_.body.arm1.wheel_radius;
+    for (double x = std::min(xt + 0.60, below); x > st.wheel_contact.x() + 0.02; x -= 0.002) {
       if (!f_.rests_flat(x, r, kWheelMargin)) continue;
       const Eigen::Vector3d land = p_.wheel_on_ground(x);
       State raised = st;
       raised.wheel_contact = land;
-      raised.pose.height = raised_height(xt, xt + 0.1);
+      raised = settled(raised);  // as repitch() will set it
+      raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
       if (!reachable(raised)) continue;
-      const Swing w = swing_path(1, land);
-      if (std::isnan(w.lift)) continue;
-      swing(1, land, w, kWheelSwing);
-      return true;
+      swing = swing_path(st, 1, land);
+      if (!std::isnan(swing.lift)) return x;
     }
-    return fail("no flat spot ahead for the wheel", xt);
+    return std::numeric_limits<double>::quiet_NaN();
   }
-
-  //! Lifts the torso (the passive wheels 1.5 cm over the tops on their way), moves it forward to the
-  //! farthest torso x (at most target + 0.05 m) where the passive wheels rest flat and the arms reach,
-  //! sets it down there.
-  bool shift(double target) {
+  //! How the wheel goes forward from a state: pitched nose-up by `pitch` about the axle first (0: not),
+  //! the wheel carried up with the torso (Arm 1 alone cannot lift it onto a block of about 6 cm from
+  //! the floor: theta11's limit, as in exp7), then swung to x; x NaN: no way.
+  struct WheelPlan {
+    double pitch = 0.0, x = std::numeric_limits<double>::quiet_NaN();
+    Swing swing;
+  };
+  [[nodiscard]] WheelPlan wheel_plan(const State& st, double below = std::numeric_limits<double>::infinity()) const {
+    WheelPlan w;
+    w.x = wheel_landing(st, w.swing, below);
+    if (!std::isnan(w.x)) return w;
+    for (double pitch : {0.06, 0.1, 0.15}) {
+      const State sp = carried_up(st, pitch);
+      if (!reachable(sp)) continue;
+      w.pitch = pitch;
+      w.x = wheel_landing(sp, w.swing, below);
+      if (!std::isnan(w.x)) return w;
+    }
+    w.x = std::numeric_limits<double>::quiet_NaN();
+    return w;
+  }
+  //! Up to kOptions wheel plans, the farthest first, at least kOptionStep apart.
+  [[nodiscard]] std::vector<WheelPlan> wheel_options() const {
+    std::vector<WheelPlan> out;
+    double below = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kOptions; ++i) {
+      const WheelPlan w = wheel_plan(p_.state(), below);
+      if (std::isnan(w.x)) break;
+      out.push_back(w);
+      below = w.x - kOptionStep;
+    }
+    return out;
+  }
+  //! Swings the wheel forward by `w`, then pitches the torso to settled().
+  void apply(const WheelPlan& w) {
+    if (w.pitch > 0.0) p_.pitch_up(w.pitch, kRepitch, true);
+    swing(1, p_.wheel_on_ground(w.x), w.swing, kWheelSwing);
+    repitch();
+  }
+  //! `st` pitched nose-up to `pitch` about the axle with the wheel carried (fixed in the torso frame).
+  [[nodiscard]] State carried_up(const State& st, double pitch) const {
+    State s = pitched(st, pitch);
+    s.wheel_contact = motion::KeyframeBuilder::to_ground(s.pose, motion::KeyframeBuilder::to_torso(st.pose, st.wheel_contact));
+    return s;
+  }
+  //! The farthest torso x below `below` (and at most target + 0.05 m) to which the torso can be lifted
+  //! (the passive wheels kClearance over the tops on their way), moved forward, its pitch kept, and set
+  //! down, the passive wheels resting flat, the arms reaching every point of the way, and from which the
+  //! next cycle's wheel swing is possible (after repitch()); NaN: none.
+  [[nodiscard]] double shift_target(double target, double below = std::numeric_limits<double>::infinity()) const {
     const State st = p_.state();
-    const double xt = p_.torso_x();
+    const double xt = p_.torso_x(), pitch = -st.pose.pitch;
     const robot::PassiveWheels& pw = masses_.passive;
-    for (double x = std::min(xt + 0.25, target + 0.05); x > xt + 0.01; x -= 0.002) {
-      if (!f_.rests_flat(x + pw.axle_x, pw.radius, kPassiveMargin)) continue;
-      const double lifted = raised_height(xt, x);
+    const Eigen::Vector3d ax = axle(pitch);
+    for (double x = std::min({xt + 0.25, target + 0.05, below}); x > xt + 0.01; x -= 0.002) {
+      if (!f_.rests_flat(x + ax.x(), pw.radius, kPassiveMargin)) continue;
+      const double lifted = raised_height(xt, x, pitch);
       bool all = true;
       for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
         State s = st;
@@ -154,24 +296,48 @@ class BlockCrawl {
       }
       State s = st;
       s.pose.x = x;
-      s.pose.height = p_.rest_height(x);
+      s.pose.height = rest(x, pitch);
       if (!all || !reachable(s)) continue;
-      s.wheel_contact.z() += kSwingLift;  // the next cycle's wheel swing starts there
-      if (!reachable(s)) continue;
-      p_.shift_torso(xt, lifted, kLift);
-      p_.shift_torso(x, lifted, kPush);
-      p_.shift_torso(x, p_.rest_height(x), kLift);
-      return true;
+      Swing w;
+      if (std::isnan(wheel_landing(settled(s), w))) continue;
+      return x;
     }
-    return fail("no flat spot for the passive wheels", xt);
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart.
+  [[nodiscard]] std::vector<double> shift_options(double target) const {
+    std::vector<double> out;
+    double below = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kOptions; ++i) {
+      const double x = shift_target(target, below);
+      if (std::isnan(x)) break;
+      out.push_back(x);
+      below = x - kOptionStep;
+    }
+    return out;
+  }
+  //! The shift to torso x (shift_target()), then repitch().
+  void apply_shift(double x) {
+    const State st = p_.state();
+    const double xt = p_.torso_x(), pitch = -st.pose.pitch;
+    const double lifted = raised_height(xt, x, pitch);
+    p_.shift_torso(xt, lifted, kLift);
+    p_.shift_torso(x, lifted, kPush);
+    p_.shift_torso(x, rest(x, pitch), kLift);
+    repitch();
   }
 
+  //! The torso height at torso x and nose-up `pitch` with the passive wheels resting on the terrain.
+  [[nodiscard]] double rest(double x, double pitch) const noexcept {
+    const Eigen::Vector3d a = axle(pitch);
+    return f_.sphere_centre_z(x + a.x(), masses_.passive.radius) - a.z();
+  }
   //! The torso height that keeps the passive wheels kClearance over every top between torso x a and b.
-  [[nodiscard]] double raised_height(double a, double b) const noexcept {
+  [[nodiscard]] double raised_height(double a, double b, double pitch) const noexcept {
     const robot::PassiveWheels& pw = masses_.passive;
-    const double top = f_.highest(std::min(a, b) + pw.axle_x - pw.radius, std::max(a, b) + pw.axle_x + pw.radius);
-    return std::max({top + pw.radius - pw.axle_z + kClearance, p_.rest_height(a) + kClearance,
-                     p_.rest_height(b) + kClearance});
+    const Eigen::Vector3d ax = axle(pitch);
+    const double top = f_.highest(std::min(a, b) + ax.x() - pw.radius, std::max(a, b) + ax.x() + pw.radius);
+    return std::max({top + pw.radius - ax.z() + kClearance, rest(a, pitch) + kClearance, rest(b, pitch) + kClearance});
   }
 
   static constexpr double kMargin = 0.04;          ///< rad, from every angle limit
@@ -184,6 +350,9 @@ class BlockCrawl {
   static constexpr double kWheelSwing = 0.9;       ///< s
   static constexpr double kLift = 0.5;             ///< s
   static constexpr double kPush = 1.0;             ///< s
+  static constexpr double kRepitch = 0.5;          ///< s
+  static constexpr int kOptions = 3;               ///< wheel landings and shifts tried per cycle
+  static constexpr double kOptionStep = 0.02;      ///< m, between two options
 
  private:
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
@@ -191,11 +360,8 @@ class BlockCrawl {
   //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
   //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
   //! of the path (5 on the slanted part); lift NaN when none.
-  struct Swing {
-    double lift = std::numeric_limits<double>::quiet_NaN(), top = 0.0;
-  };
-  [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
-    const State& st = p_.state();
+  [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const { return swing_path(p_.state(), which, land); }
+  [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land) const {
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const double r = which == 1 ? model_.body.arm1.wheel_radius : Planner::kFootRadius;
     State s = st;
@@ -270,10 +436,15 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   const motion::Stance stance;
   const double r = robot::arms_arm1<double>().wheel_radius;
   const Blocks field = make_blocks(seed, tallest, stance.wheel_x + r + 0.02);
+  // Past the far edge with the passive wheels too, down on the floor behind it; where no way to that is
+  // found, the torso 5 cm past the edge, the passive wheels still on the last block.
   detail::BlockCrawl crawl(field, stance);
-  // Past the far edge with the passive wheels too, down on the floor behind it.
-  const double target = field.x_end() + 0.15 + 0.06;
-  crawl.cross(target);
+  detail::BlockCrawl::Search search;
+  if (!detail::BlockCrawl::cross(crawl, field.x_end() + 0.15 + 0.06, search)) {
+    crawl = detail::BlockCrawl(field, stance);
+    search = detail::BlockCrawl::Search{};
+    detail::BlockCrawl::cross(crawl, field.x_end() + 0.05, search);
+  }
   auto& p = crawl.planner();
   if (!crawl.ok()) {
     error = "exp5 scenario: " + crawl.message();

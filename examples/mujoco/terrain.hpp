@@ -108,6 +108,12 @@ class BasicTerrainPlanner {
     const robot::PassiveWheels& p = masses_.passive;
     return g_.sphere_centre_z(x + p.axle_x, p.radius) - p.axle_z;
   }
+  //! The same with the torso at its present pitch (= rest_height(x) level).
+  [[nodiscard]] double rest_height_pitched(double x) const noexcept {
+    const robot::PassiveWheels& p = masses_.passive;
+    const Eigen::Vector3d a = st_.pose.rotation() * Eigen::Vector3d(p.axle_x, 0.0, p.axle_z);
+    return g_.sphere_centre_z(x + a.x(), p.radius) - a.z();
+  }
   //! A foot's (sphere) ground point on the terrain at x (its command; the runner raises it by the radius).
   [[nodiscard]] Eigen::Vector3d foot_on_ground(double x, double y) const noexcept {
     return {x, y, g_.sphere_centre_z(x, kFootRadius) - kFootRadius};
@@ -220,14 +226,14 @@ class BasicTerrainPlanner {
     const Eigen::Vector3d& p = which == 2 ? st_.foot2 : st_.foot3;
     swing(which, foot_on_ground(x, p.y()), duration);
   }
-  //! Moves the torso to (x, height) over the fixed contacts (a posture shift; height above rest_height
-  //! lifts the passive wheels off).
+  //! Moves the torso to (x, height) over the fixed contacts, its pitch kept (a posture shift; height
+  //! above rest_height_pitched lifts the passive wheels off).
   void shift_torso(double x, double height, double duration) {
     const bool off_before = raised_;
     st_.pose.x = x;
     st_.pose.height = height;
     st_.wheel_rate = 0.0;
-    raised_ = height > rest_height(x) + 1e-6;
+    raised_ = height > rest_height_pitched(x) + 1e-6;
     wheel_dx_ = st_.wheel_contact.x() - x;
     add(t_ + duration, (off_before || raised_) ? (kWheel | kFoot2 | kFoot3) : kAll);
   }
