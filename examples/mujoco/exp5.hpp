@@ -230,9 +230,11 @@ class BlockCrawl {
     }
     return std::numeric_limits<double>::quiet_NaN();
   }
-  //! How the wheel goes forward from a state: pitched nose-up by `pitch` about the axle first (0: not),
-  //! the wheel carried up with the torso (Arm 1 alone cannot lift it onto a block of about 6 cm from
-  //! the floor: theta11's limit, as in exp7), then swung to x; x NaN: no way.
+  //! How the wheel goes forward from a state: pitched nose-up by `pitch` > 0 about the axle first, the
+  //! wheel carried up with the torso (Arm 1 alone cannot lift it onto a block of about 6 cm from the
+  //! floor: theta11's limit, as in exp7), or nose-down by -pitch > 0 more than it is, the wheel on the
+  //! ground (which brings the floor after the last block within Arm 1's reach below the torso), or
+  //! neither (0); then swung to x. x NaN: no way.
   struct WheelPlan {
     double pitch = 0.0, x = std::numeric_limits<double>::quiet_NaN();
     Swing swing;
@@ -241,8 +243,8 @@ class BlockCrawl {
     WheelPlan w;
     w.x = wheel_landing(st, w.swing, below);
     if (!std::isnan(w.x)) return w;
-    for (double pitch : {0.06, 0.1, 0.15}) {
-      const State sp = carried_up(st, pitch);
+    for (double pitch : {0.06, 0.1, 0.15, -0.04, -0.07, -0.1}) {
+      const State sp = pitch > 0.0 ? carried_up(st, pitch) : pitched(st, -st.pose.pitch + pitch);
       if (!reachable(sp)) continue;
       w.pitch = pitch;
       w.x = wheel_landing(sp, w.swing, below);
@@ -266,6 +268,10 @@ class BlockCrawl {
   //! Swings the wheel forward by `w`, then pitches the torso to settled().
   void apply(const WheelPlan& w) {
     if (w.pitch > 0.0) p_.pitch_up(w.pitch, kRepitch, true);
+    if (w.pitch < 0.0) {
+      const Eigen::Vector3d wheel = p_.state().wheel_contact;
+      p_.pitch_up(-p_.state().pose.pitch + w.pitch, kRepitch, false, wheel);
+    }
     swing(1, p_.wheel_on_ground(w.x), w.swing, kWheelSwing);
     repitch();
   }
@@ -278,9 +284,11 @@ class BlockCrawl {
   //! The farthest torso x below `below` (and at most target + 0.05 m) to which the torso can be lifted
   //! (the passive wheels kClearance over the tops on their way), moved forward, its pitch kept, and set
   //! down, the passive wheels resting flat, the arms reaching every point of the way, and from which the
-  //! next cycle's wheel swing is possible (after repitch()); NaN: none.
-  [[nodiscard]] double shift_target(double target, double below = std::numeric_limits<double>::infinity()) const {
+  //! next cycle's wheel swing is possible (after repitch(); with the torso pitched first only if
+  //! `pitched_wheel`); NaN: none.
+  [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel) const {
     const State st = p_.state();
+    Swing direct;
     const double xt = p_.torso_x(), pitch = -st.pose.pitch;
     const robot::PassiveWheels& pw = masses_.passive;
     const Eigen::Vector3d ax = axle(pitch);
@@ -298,21 +306,23 @@ class BlockCrawl {
       s.pose.x = x;
       s.pose.height = rest(x, pitch);
       if (!all || !reachable(s)) continue;
-      Swing w;
-      if (std::isnan(wheel_landing(settled(s), w))) continue;
+      if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct))) continue;
       return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
   }
-  //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart.
+  //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart, from which the next
+  //! wheel swing needs no pitching, then up to kOptions from which it does.
   [[nodiscard]] std::vector<double> shift_options(double target) const {
     std::vector<double> out;
-    double below = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < kOptions; ++i) {
-      const double x = shift_target(target, below);
-      if (std::isnan(x)) break;
-      out.push_back(x);
-      below = x - kOptionStep;
+    for (const bool pitched_wheel : {false, true}) {
+      double below = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < kOptions; ++i) {
+        const double x = shift_target(target, below, pitched_wheel);
+        if (std::isnan(x)) break;
+        if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+        below = x - kOptionStep;
+      }
     }
     return out;
   }
