@@ -22,6 +22,11 @@ arms_sim_test(slope_elsewhere bad --experiment exp2 --output-dir ${_sim_work}/ba
 arms_sim_test(bad_step bad --experiment exp7 --output-dir ${_sim_work}/bad --step-mm 90)
 arms_sim_test(bad_lawn bad --experiment exp7 --output-dir ${_sim_work}/bad --slope-deg 12)
 arms_sim_test(step_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad --step-mm 60)
+arms_sim_test(bad_block_height bad --experiment exp5 --output-dir ${_sim_work}/bad --block-height-mm 65)
+arms_sim_test(bad_block_seed bad --experiment exp5 --output-dir ${_sim_work}/bad --block-seed -1)
+arms_sim_test(bad_block_seed_number bad --experiment exp5 --output-dir ${_sim_work}/bad --block-seed 3x)
+arms_sim_test(block_seed_elsewhere bad --experiment exp7 --output-dir ${_sim_work}/bad --block-seed 3)
+arms_sim_test(block_height_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad --block-height-mm 40)
 if(ARMS_SANITIZE)
   arms_sim_test(stand_short keys --experiment stand --duration 2)
 else()
@@ -32,4 +37,6 @@ else()
   arms_sim_test(exp6 run --experiment exp6)
   arms_sim_test(exp4 run --experiment exp4)
   arms_sim_test(exp7 run --experiment exp7)  # the whole 88 s course: about 11 s on an idle 2-core machine
+  # The crawl until the torso is past the field's far edge (at 83 s of the 94 s plan).
+  arms_sim_test(exp5 run --experiment exp5 --duration 86)
 endif()

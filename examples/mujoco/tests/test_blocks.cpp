@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: MIT
+// exp5's block field (examples/mujoco/blocks.hpp): the layout generator (deterministic per seed, every
+// block within its documented bounds, side by side without overlaps or gaps, the draws uniform over
+// them and portable: taken from the engine's raw output, whose values the C++ standard fixes), and the
+// height functions the planner uses, against brute force over the profile's surface.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "mujoco/blocks.hpp"
+#include "mujoco/exp5.hpp"
+#include "support/test_config.hpp"
+
+namespace {
+
+using arms::mujoco::Block;
+using arms::mujoco::Blocks;
+using arms::mujoco::make_blocks;
+
+// The surface of the profile: the floor and the tops every 0.1 mm and every block's two top corners
+// exactly (a face's points lie below its corner, which dominates them for a sphere above).
+std::vector<Eigen::Vector2d> surface(const Blocks& f) {
+  std::vector<Eigen::Vector2d> pts;
+  for (double x = f.x_start() - 0.5; x < f.x_end() + 0.5; x += 1e-4) pts.emplace_back(x, f.ground(x));
+  for (const Block& b : f.blocks) pts.emplace_back(b.x0, b.h), pts.emplace_back(b.x1, b.h);
+  return pts;
+}
+
+// The centre height of a sphere of radius r resting on the surface at x: the highest centre at x whose
+// sphere touches a surface point, z_p + sqrt(r^2 - dx^2) over the points within r (brute force).
+double brute_centre_z(const std::vector<Eigen::Vector2d>& pts, double x, double r) {
+  double z = -1.0;
+  for (const Eigen::Vector2d& p : pts) {
+    const double dx = p.x() - x;
+    if (std::fabs(dx) <= r) z = std::max(z, p.y() + std::sqrt(r * r - dx * dx));
+  }
+  return z;
+}
+
+TEST(BlockLayout, DeterministicPerSeedAndWithinBounds) {
+  std::mt19937_64 pick(arms::test::kSeed + 501);
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::uint64_t seed = trial < 3 ? static_cast<std::uint64_t>(trial) : pick();
+    const double tallest = 0.02 + 0.04 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
+    const double x0 = 0.48;
+    const Blocks a = make_blocks(seed, tallest, x0), b = make_blocks(seed, tallest, x0);
+    ASSERT_EQ(a.blocks.size(), static_cast<std::size_t>(Blocks::kCount));
+    ASSERT_EQ(b.blocks.size(), a.blocks.size());
+    // The documented bounds, written out here: heights in [H - min(20 mm, H / 2), H], widths 12-15 cm.
+    const double lo = tallest - std::min(0.02, 0.5 * tallest);
+    double x = x0;
+    for (std::size_t i = 0; i < a.blocks.size(); ++i) {
+      const Block& k = a.blocks[i];
+      EXPECT_EQ(k.x0, b.blocks[i].x0);
+      EXPECT_EQ(k.x1, b.blocks[i].x1);
+      EXPECT_EQ(k.h, b.blocks[i].h);
+      EXPECT_EQ(k.x0, x) << "side by side: no gap, no overlap";
+      EXPECT_GE(k.x1 - k.x0, 0.12 - 1e-12);
+      EXPECT_LE(k.x1 - k.x0, 0.15 + 1e-12);
+      EXPECT_GE(k.h, lo - 1e-12);
+      EXPECT_LE(k.h, tallest + 1e-12);
+      x = k.x1;
+    }
+  }
+  // Different seeds give different layouts.
+  EXPECT_NE(make_blocks(1, 0.05, 0.0).blocks[0].h, make_blocks(2, 0.05, 0.0).blocks[0].h);
+}
+
+TEST(BlockLayout, DrawsAreUniformAndPortable) {
+  // The standard fixes std::mt19937_64's output: the 10000th value of a default-constructed engine is
+  // 9981545732273789042 ([rand.predef]); the draws use nothing else (no distribution object).
+  std::mt19937_64 e;
+  e.discard(9999);
+  EXPECT_EQ(e(), 9981545732273789042ULL);
+  // A draw is the top 53 bits / 2^53, exactly.
+  std::mt19937_64 r1(7), r2(7);
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint64_t raw = r2();
+    EXPECT_EQ(arms::mujoco::detail::uniform01(r1), std::ldexp(static_cast<double>(raw >> 11), -53));
+  }
+  // Over many seeds the normalised heights and widths fill [0, 1) evenly: every tenth of it gets
+  // 10 % +- 1.5 % of the draws (a wrong bound or span would empty or overfill the end bins).
+  std::vector<int> hb(10, 0), wb(10, 0);
+  int n = 0;
+  for (std::uint64_t seed = 0; seed < 3000; ++seed) {
+    const double tallest = 0.035;
+    const double lo = tallest - std::min(0.02, 0.5 * tallest);
+    for (const Block& k : make_blocks(seed, tallest, 0.0).blocks) {
+      ++hb[static_cast<std::size_t>(std::min(9, static_cast<int>(10.0 * (k.h - lo) / (tallest - lo))))];
+      ++wb[static_cast<std::size_t>(std::min(9, static_cast<int>(10.0 * (k.x1 - k.x0 - 0.12) / 0.03)))];
+      ++n;
+    }
+  }
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_NEAR(hb[static_cast<std::size_t>(i)] / static_cast<double>(n), 0.1, 0.015) << "height bin " << i;
+    EXPECT_NEAR(wb[static_cast<std::size_t>(i)] / static_cast<double>(n), 0.1, 0.015) << "width bin " << i;
+  }
+}
+
+TEST(BlockLayout, HeightFunctionsAgainstBruteForce) {
+  std::mt19937_64 pick(arms::test::kSeed + 502);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Blocks f = make_blocks(pick(), 0.02 + 0.04 * u(pick), 0.48);
+    const std::vector<Eigen::Vector2d> pts = surface(f);
+    for (int k = 0; k < 150; ++k) {
+      const double x = f.x_start() - 0.1 + (f.x_end() - f.x_start() + 0.2) * u(pick);
+      for (const double r : {0.015, 0.05, 0.06}) {
+        const double z = f.sphere_centre_z(x, r);
+        ASSERT_NEAR(z, brute_centre_z(pts, x, r), 1e-6) << "x " << x << " r " << r;
+        // rests_flat: every centre within m of x rests at the top under x, the sphere touching no face
+        // and no other top (brute force: its centre at ground + r at each, and x -+ m on the same top).
+        const double m = 0.01;
+        bool flat = true;
+        for (double c = x - m; c <= x + m + 1e-12; c += 5e-4) {
+          flat = flat && f.ground(c) == f.ground(x) && brute_centre_z(pts, c, r) <= f.ground(x) + r + 1e-6;
+        }
+        if (f.rests_flat(x, r, m)) {
+          EXPECT_TRUE(flat) << "x " << x << " r " << r;
+        } else if (flat) {
+          // Refused though flat by brute force (which samples the centres every 0.5 mm): only at the
+          // limit, so a margin 1 mm smaller is accepted.
+          EXPECT_TRUE(f.rests_flat(x, r, m - 1e-3)) << "x " << x << " r " << r;
+        }
+      }
+    }
+  }
+}
+
+TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
+  // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
+  // margin is checked at every 0.5 ms sample), and the torso ends past the far edge.
+  std::mt19937_64 pick(arms::test::kSeed + 503);
+  for (int trial = 0; trial < 4; ++trial) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp5";
+    o.block_seed = static_cast<std::int64_t>(pick() >> 1);
+    o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
+    arms::mujoco::Experiment e;
+    std::string error;
+    ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error)) << "seed " << o.block_seed << " H " << o.block_height_mm << ": " << error;
+    ASSERT_FALSE(e.planned.empty());
+    EXPECT_GT(e.planned.back().x, e.reach_x);
+  }
+}
+
+}  // namespace
