@@ -7,27 +7,31 @@
 //! No contact rolls over a block's edge: the wheel (r = 6 cm) and the passive wheels (r = 5 cm) cannot
 //! climb a face of 2-6 cm, and the wheel would slip on it. Every contact is set down on a flat spot of a
 //! top (Blocks::rests_flat(), a margin kept for the open loop) and held there while the others move; the
-//! torso is level, its height set by the passive wheels resting on the top under them. One cycle:
-//!   1. the feet step forward, one at a time, to x_B 0.17-0.24 m (ahead of the centre of mass, x_B about
+//! torso's height is set by the passive wheels resting on the top under them. One cycle:
+//!   1. the feet step forward, one at a time, to x_B 0.19-0.25 m (ahead of the centre of mass, x_B about
 //!      0.13 m), the wheel, the passive wheels and the other foot supporting;
-//!   2. Arm 1 swings its wheel forward over the blocks to the farthest flat spot it reaches, the feet
-//!      and the passive wheels supporting (the centre of mass behind the feet by 4-11 cm);
+//!   2. Arm 1 swings its wheel forward over the blocks to a flat spot it reaches, the feet and the passive
+//!      wheels supporting (the centre of mass behind the feet' line); where Arm 1 alone cannot (onto the
+//!      first block from the floor, down from the last), the torso pitches about the passive wheels'
+//!      axle first (nose-up with the wheel carried, nose-down with the wheel on its top);
 //!   3. the feet step back to x_B 0-0.09 m (behind the centre of mass);
-//!   4. Arms 2 and 3 and Arm 1 lift the torso until the passive wheels clear the tops ahead by 1.5 cm,
-//!      push it forward over the fixed feet and wheel (the support the wheel and the feet, the centre of
-//!      mass ahead of the feet' line by at least 4 cm) and set the passive wheels down on the farthest
-//!      flat spot the arms reach.
+//!   4. Arms 1-3 lift the torso until the passive wheels clear the tops on their way by 1.5 cm, Arms 2
+//!      and 3 push it forward over the fixed feet and wheel (the support the wheel and the feet, the
+//!      centre of mass ahead of the feet' line) and set the passive wheels down on a flat spot.
+//! After 2 and 4 the torso pitches about the axle to the terrain's line between the passive wheels'
+//! contact and the wheel's (settled()), so Arm 1 stays near its nominal posture on any block.
 //! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
 //! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
-//! way), at the commanded points and at the feet raised by their radius as the runner commands them, so
-//! the greedy choices never ask for an unreachable keyframe; static stability over the recorded support
-//! is checked at every 0.5 ms sample of the finished scenario (BasicTerrainPlanner::check_stability).
+//! way), at the commanded points and at the feet raised by their radius as the runner commands them,
+//! along the whole path, so no choice asks for an unreachable keyframe. The choices (the wheel's landing
+//! and the push's length) are searched depth first, the farthest first (cross()). Static stability over
+//! the recorded support is checked at every 0.5 ms sample of the finished scenario
+//! (BasicTerrainPlanner::check_stability); build_exp5 refuses a plan that breaks it (exit 1).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include <Eigen/Core>
@@ -188,7 +192,7 @@ class BlockCrawl {
   }
 
   //! Steps each foot not yet in x_B [lo, hi] (torso frame, from the torso x) to the flat spot there
-  //! nearest x_B = pref (feet 3 then 2), along a swing_path().
+  //! nearest x_B = pref (feet 3 then 2), along a swing_path(); spots flat also kLag behind first.
   bool feet_to(double lo, double hi, double pref) {
     for (int which : {3, 2}) {
       const State& st = p_.state();
@@ -198,13 +202,17 @@ class BlockCrawl {
       if (rel >= lo && rel <= hi && f_.rests_flat(now.x(), Planner::kFootRadius, kFootMargin)) continue;
       double best = std::numeric_limits<double>::quiet_NaN();
       Swing best_swing;
-      for (double x = xt + lo; x <= xt + hi + 1e-9; x += 0.002) {
-        if (!f_.rests_flat(x, Planner::kFootRadius, kFootMargin)) continue;
-        if (!std::isnan(best) && std::fabs(x - xt - pref) >= std::fabs(best - xt - pref)) continue;
-        const Swing w = swing_path(which, p_.foot_on_ground(x, now.y()));
-        if (std::isnan(w.lift)) continue;
-        best = x;
-        best_swing = w;
+      // Spots flat also kLag behind first (the lag, wheel_options()), then any.
+      for (int pass = 0; pass < 2 && std::isnan(best); ++pass) {
+        for (double x = xt + lo; x <= xt + hi + 1e-9; x += 0.002) {
+          if (!f_.rests_flat(x, Planner::kFootRadius, kFootMargin)) continue;
+          if (pass == 0 && !f_.rests_flat(x - kLag, Planner::kFootRadius, kFootMargin)) continue;
+          if (!std::isnan(best) && std::fabs(x - xt - pref) >= std::fabs(best - xt - pref)) continue;
+          const Swing w = swing_path(which, p_.foot_on_ground(x, now.y()));
+          if (std::isnan(w.lift)) continue;
+          best = x;
+          best_swing = w;
+        }
       }
       if (std::isnan(best)) return fail("no flat spot for foot " + std::to_string(which), xt);
       swing(which, p_.foot_on_ground(best, now.y()), best_swing, kFootSwing);
@@ -215,10 +223,12 @@ class BlockCrawl {
   //! The farthest flat spot ahead of the wheel of `st` that Arm 1 reaches along a swing_path() and from
   //! which the torso can rise for the push (shift()): its x (NaN: none) and the swing.
   [[nodiscard]] double wheel_landing(const State& st, Swing& swing,
-                                     double below = std::numeric_limits<double>::infinity()) const {
+                                     double below = std::numeric_limits<double>::infinity(),
+                                     bool lag_safe = false) const {
     const double xt = st.pose.x, r = model_.body.arm1.wheel_radius;
     for (double x = std::min(xt + 0.60, below); x > st.wheel_contact.x() + 0.02; x -= 0.002) {
       if (!f_.rests_flat(x, r, kWheelMargin)) continue;
+      if (lag_safe && !f_.rests_flat(x - kLag, r, kWheelMargin)) continue;
       const Eigen::Vector3d land = p_.wheel_on_ground(x);
       State raised = st;
       raised.wheel_contact = land;
@@ -239,29 +249,36 @@ class BlockCrawl {
     double pitch = 0.0, x = std::numeric_limits<double>::quiet_NaN();
     Swing swing;
   };
-  [[nodiscard]] WheelPlan wheel_plan(const State& st, double below = std::numeric_limits<double>::infinity()) const {
+  [[nodiscard]] WheelPlan wheel_plan(const State& st, double below = std::numeric_limits<double>::infinity(),
+                                     bool lag_safe = false) const {
     WheelPlan w;
-    w.x = wheel_landing(st, w.swing, below);
+    w.x = wheel_landing(st, w.swing, below, lag_safe);
     if (!std::isnan(w.x)) return w;
     for (double pitch : {0.06, 0.1, 0.15, -0.04, -0.07, -0.1}) {
       const State sp = pitch > 0.0 ? carried_up(st, pitch) : pitched(st, -st.pose.pitch + pitch);
       if (!reachable(sp)) continue;
       w.pitch = pitch;
-      w.x = wheel_landing(sp, w.swing, below);
+      w.x = wheel_landing(sp, w.swing, below, lag_safe);
       if (!std::isnan(w.x)) return w;
     }
     w.x = std::numeric_limits<double>::quiet_NaN();
     return w;
   }
-  //! Up to kOptions wheel plans, the farthest first, at least kOptionStep apart.
+  //! Up to kOptions wheel plans, the farthest first, at least kOptionStep apart, whose landing is flat
+  //! also kLag behind it (the open loop's torso lags its plan by 1-2.5 cm, measured, and the wheel is
+  //! placed from the torso: planned within the margin of a block's rear edge, it landed on the edge and
+  //! rolled off it, at mass x1.1), then up to kOptions more without that.
   [[nodiscard]] std::vector<WheelPlan> wheel_options() const {
     std::vector<WheelPlan> out;
-    double below = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < kOptions; ++i) {
-      const WheelPlan w = wheel_plan(p_.state(), below);
-      if (std::isnan(w.x)) break;
-      out.push_back(w);
-      below = w.x - kOptionStep;
+    for (const bool lag_safe : {true, false}) {
+      double below = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < kOptions; ++i) {
+        const WheelPlan w = wheel_plan(p_.state(), below, lag_safe);
+        if (std::isnan(w.x)) break;
+        const bool seen = std::any_of(out.begin(), out.end(), [&w](const WheelPlan& o) { return o.x == w.x; });
+        if (!seen) out.push_back(w);
+        below = w.x - kOptionStep;
+      }
     }
     return out;
   }
@@ -354,6 +371,7 @@ class BlockCrawl {
   static constexpr double kFootMargin = 0.01;      ///< m, the foot's flat spot, either side
   static constexpr double kWheelMargin = 0.008;    ///< m
   static constexpr double kPassiveMargin = 0.01;   ///< m
+  static constexpr double kLag = 0.015;            ///< m, wheel_options() prefers landings flat this far behind
   static constexpr double kClearance = 0.015;      ///< m, over the tops in a swing or a lift
   static constexpr double kSwingLift = 0.01;       ///< m, a swing's first lift, straight up
   static constexpr double kFootSwing = 0.6;        ///< s
@@ -437,8 +455,8 @@ class BlockCrawl {
 //! exp5 (the paper's Exp. 5): across a field of blocks (--block-seed N, --block-height-mm H, 20-60,
 //! default 50; blocks.hpp) by the static crawl of exp5.hpp, every contact set down on a flat spot of a
 //! top, the torso lifted and pushed forward by Arms 2 and 3 (and Arm 1) with the passive wheels off.
-//! The field starts 2 cm ahead of Arm 1's wheel (8 cm ahead of its contact). Passing adds: the torso gets past the far edge of the
-//! field (x_end + 0.02 m).
+//! The field starts 2 cm ahead of Arm 1's wheel (8 cm ahead of its contact). Passing adds: the torso
+//! gets past the far edge of the field (x_end + 0.02 m).
 inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   e.name = "exp5";
   const double tallest = (std::isnan(o.block_height_mm) ? 50.0 : o.block_height_mm) * 1e-3;
