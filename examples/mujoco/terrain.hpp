@@ -149,12 +149,14 @@ inline double hermite_integral(const std::vector<double>& t, const std::vector<d
 //! Which contacts support the robot during a segment.
 enum SupportBits : std::uint8_t { kWheel = 1, kFoot2 = 2, kFoot3 = 4, kPassive = 8, kAll = 15 };
 
-//! Plans keyframes on a StepLawn (file comment). Errors (an unreachable keyframe) end the plan: ok() false.
-class TerrainPlanner {
+//! Plans keyframes on a terrain (file comment): a StepLawn, or any type with the same ground(x) and
+//! sphere_centre_z(x, r) (blocks.hpp). Errors (an unreachable keyframe) end the plan: ok() false.
+template <class Terrain>
+class BasicTerrainPlanner {
  public:
   using State = motion::KeyframeBuilder::State;
 
-  TerrainPlanner(const StepLawn& terrain, const motion::Stance& stance)
+  BasicTerrainPlanner(const Terrain& terrain, const motion::Stance& stance)
       : g_(terrain), stance_(stance), b_(model_), masses_(robot::arms_mass_properties(model_.body)) {
     st_ = b_.home(stance_);
     wheel_dx_ = stance_.wheel_x;
@@ -168,6 +170,12 @@ class TerrainPlanner {
   [[nodiscard]] double rest_height(double x) const noexcept {
     const robot::PassiveWheels& p = masses_.passive;
     return g_.sphere_centre_z(x + p.axle_x, p.radius) - p.axle_z;
+  }
+  //! The same with the torso at its present pitch (= rest_height(x) level).
+  [[nodiscard]] double rest_height_pitched(double x) const noexcept {
+    const robot::PassiveWheels& p = masses_.passive;
+    const Eigen::Vector3d a = st_.pose.rotation() * Eigen::Vector3d(p.axle_x, 0.0, p.axle_z);
+    return g_.sphere_centre_z(x + a.x(), p.radius) - a.z();
   }
   //! A foot's (sphere) ground point on the terrain at x (its command; the runner raises it by the radius).
   [[nodiscard]] Eigen::Vector3d foot_on_ground(double x, double y) const noexcept {
@@ -265,10 +273,10 @@ class TerrainPlanner {
     const Eigen::Vector3d& p = which == 2 ? st_.foot2 : st_.foot3;
     swing(which, foot_on_ground(x, p.y()), duration);
   }
-  //! Moves the torso to (x, height) over the fixed contacts (a posture shift; height above rest_height
-  //! lifts the passive wheels off).
+  //! Moves the torso to (x, height) over the fixed contacts, its pitch kept (a posture shift; height
+  //! above rest_height_pitched lifts the passive wheels off).
   void shift_torso(double x, double height, double duration) {
-    const bool off_before = raised_, off_after = height > rest_height(x) + 1e-6;
+    const bool off_before = raised_, off_after = height > rest_height_pitched(x) + 1e-6;
     const std::uint8_t mask = (off_before || off_after) ? (kWheel | kFoot2 | kFoot3) : kAll;
     const double x0 = st_.pose.x, h0 = st_.pose.height;
     const auto place = [this, x0, h0, x, height, mask](double s) {
@@ -611,7 +619,7 @@ class TerrainPlanner {
     rolls_.push_back(Roll{t0, t_, wx0, states[un].wheel_contact.x(), theta[un]});
   }
 
-  StepLawn g_;
+  Terrain g_;
   motion::Stance stance_;
   motion::RobotModel model_{};
   motion::KeyframeBuilder b_;
@@ -630,5 +638,8 @@ class TerrainPlanner {
   std::vector<double> times_, xs_, pitches_, rates_;
   std::vector<std::uint8_t> masks_;
 };
+
+//! The planner on exp7's step and lawn.
+using TerrainPlanner = BasicTerrainPlanner<StepLawn>;
 
 }  // namespace arms::mujoco

@@ -27,6 +27,11 @@ arms_sim_test(step_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad
 set(ARMS_SIM_TEST_MATCH "friction 0.5 cannot hold the robot driving down 15 deg.*needs friction 0.68")
 arms_sim_test(exp4_slope_too_slippery refused --experiment exp4 --slope-deg 15 --friction 0.5)
 unset(ARMS_SIM_TEST_MATCH)
+arms_sim_test(bad_block_height bad --experiment exp5 --output-dir ${_sim_work}/bad --block-height-mm 65)
+arms_sim_test(bad_block_seed bad --experiment exp5 --output-dir ${_sim_work}/bad --block-seed -1)
+arms_sim_test(bad_block_seed_number bad --experiment exp5 --output-dir ${_sim_work}/bad --block-seed 3x)
+arms_sim_test(block_seed_elsewhere bad --experiment exp7 --output-dir ${_sim_work}/bad --block-seed 3)
+arms_sim_test(block_height_elsewhere bad --experiment exp4 --output-dir ${_sim_work}/bad --block-height-mm 40)
 if(ARMS_SANITIZE)
   arms_sim_test(stand_short keys --experiment stand --duration 2)
 else()
@@ -46,4 +51,6 @@ else()
   arms_sim_test(exp7 run --experiment exp7)  # the whole 98 s course: 10-13 s on an idle 2-core machine
   # The corner of its ranges at the low friction (the step-up, the lawn and the way back slipped there).
   arms_sim_test(exp7_friction_low run --experiment exp7 --friction 0.5 --slope-deg 10 --mass-scale 1.2)
+  # The crawl until the torso is past the field's far edge (at 83 s of the 94 s plan).
+  arms_sim_test(exp5 run --experiment exp5 --duration 86)
 endif()
