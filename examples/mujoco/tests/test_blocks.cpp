@@ -131,6 +131,36 @@ TEST(BlockLayout, HeightFunctionsAgainstBruteForce) {
   }
 }
 
+// contact_slope (the planner's friction statics): a sphere resting on a profile touches it where the
+// plane along the centre's locus is tangent, so tan(slope) is the slope of the brute-force centre height
+// (a central difference over +-10 um; within 5e-3, the scallops of the surface sampled every 0.1 mm under
+// a 15 mm sphere reach dx / r = 0.0033), wherever the centre rests on one point (the locus is smooth there:
+// away from its kinks, where two points are touched and the difference's two sides disagree).
+TEST(BlockLayout, ContactSlopeIsTheCentreLocusSlope) {
+  std::mt19937_64 pick(arms::test::kSeed + 503);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0, on_edges = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Blocks f = make_blocks(pick(), 0.02 + 0.04 * u(pick), 0.48);
+    const std::vector<Eigen::Vector2d> pts = surface(f);
+    for (int k = 0; k < 150; ++k) {
+      const double x = f.x_start() - 0.1 + (f.x_end() - f.x_start() + 0.2) * u(pick);
+      for (const double r : {0.015, 0.06}) {
+        const double h = 1e-5;
+        const double zl = brute_centre_z(pts, x - h, r), z0 = brute_centre_z(pts, x, r), zr = brute_centre_z(pts, x + h, r);
+        const double left = (z0 - zl) / h, right = (zr - z0) / h;
+        if (std::fabs(left - right) > 1e-2) continue;  // a kink of the locus
+        ++checked;
+        const double t = f.contact_slope(x, r);
+        if (t != 0.0) ++on_edges;
+        EXPECT_NEAR(std::tan(t), 0.5 * (left + right), 5e-3) << "x " << x << " r " << r;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(on_edges, 20);  // the edges were reached, not only the flat tops
+}
+
 TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
   // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
   // margin is checked at every 0.5 ms sample), and the torso ends past the far edge.
