@@ -118,10 +118,11 @@ struct Blocks {
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       const Block& b = blocks[i];
       const double shade = 0.45 + 0.08 * static_cast<double>(i % 3);
-      std::snprintf(buf, sizeof(buf),
-                    "<geom name=\"block%zu\" type=\"box\" pos=\"%.6f 0 %.6f\" size=\"%.6f 1 %.6f\" rgba=\"%.2f %.2f 0.4 1\" "
-                    "contype=\"1\" conaffinity=\"3\" condim=\"3\" priority=\"1\" friction=\"%.6g 0.005 0.0001\"/>\n",
-                    i, 0.5 * (b.x0 + b.x1), 0.5 * b.h, 0.5 * (b.x1 - b.x0), 0.5 * b.h, shade + 0.1, shade, friction);
+      std::snprintf(
+          buf, sizeof(buf),
+          "<geom name=\"block%zu\" type=\"box\" pos=\"%.6f 0 %.6f\" size=\"%.6f 1 %.6f\" rgba=\"%.2f %.2f 0.4 1\" "
+          "contype=\"1\" conaffinity=\"3\" condim=\"3\" priority=\"1\" friction=\"%.6g 0.005 0.0001\"/>\n",
+          i, 0.5 * (b.x0 + b.x1), 0.5 * b.h, 0.5 * (b.x1 - b.x0), 0.5 * b.h, shade + 0.1, shade, friction);
       xml += buf;
     }
     return xml;

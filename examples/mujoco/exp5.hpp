@@ -295,7 +295,8 @@ class BlockCrawl {
   //! `st` pitched nose-up to `pitch` about the axle with the wheel carried (fixed in the torso frame).
   [[nodiscard]] State carried_up(const State& st, double pitch) const {
     State s = pitched(st, pitch);
-    s.wheel_contact = motion::KeyframeBuilder::to_ground(s.pose, motion::KeyframeBuilder::to_torso(st.pose, st.wheel_contact));
+    s.wheel_contact =
+        motion::KeyframeBuilder::to_ground(s.pose, motion::KeyframeBuilder::to_torso(st.pose, st.wheel_contact));
     return s;
   }
   //! The farthest torso x below `below` (and at most target + 0.05 m) to which the torso can be lifted
@@ -323,7 +324,8 @@ class BlockCrawl {
       s.pose.x = x;
       s.pose.height = rest(x, pitch);
       if (!all || !reachable(s)) continue;
-      if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct))) continue;
+      if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct)))
+        continue;
       return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
@@ -367,20 +369,20 @@ class BlockCrawl {
     return std::max({top + pw.radius - ax.z() + kClearance, rest(a, pitch) + kClearance, rest(b, pitch) + kClearance});
   }
 
-  static constexpr double kMargin = 0.04;          ///< rad, from every angle limit
-  static constexpr double kFootMargin = 0.01;      ///< m, the foot's flat spot, either side
-  static constexpr double kWheelMargin = 0.008;    ///< m
-  static constexpr double kPassiveMargin = 0.01;   ///< m
-  static constexpr double kLag = 0.015;            ///< m, wheel_options() prefers landings flat this far behind
-  static constexpr double kClearance = 0.015;      ///< m, over the tops in a swing or a lift
-  static constexpr double kSwingLift = 0.01;       ///< m, a swing's first lift, straight up
-  static constexpr double kFootSwing = 0.6;        ///< s
-  static constexpr double kWheelSwing = 0.9;       ///< s
-  static constexpr double kLift = 0.5;             ///< s
-  static constexpr double kPush = 1.0;             ///< s
-  static constexpr double kRepitch = 0.5;          ///< s
-  static constexpr int kOptions = 3;               ///< wheel landings and shifts tried per cycle
-  static constexpr double kOptionStep = 0.02;      ///< m, between two options
+  static constexpr double kMargin = 0.04;         ///< rad, from every angle limit
+  static constexpr double kFootMargin = 0.01;     ///< m, the foot's flat spot, either side
+  static constexpr double kWheelMargin = 0.008;   ///< m
+  static constexpr double kPassiveMargin = 0.01;  ///< m
+  static constexpr double kLag = 0.015;           ///< m, wheel_options() prefers landings flat this far behind
+  static constexpr double kClearance = 0.015;     ///< m, over the tops in a swing or a lift
+  static constexpr double kSwingLift = 0.01;      ///< m, a swing's first lift, straight up
+  static constexpr double kFootSwing = 0.6;       ///< s
+  static constexpr double kWheelSwing = 0.9;      ///< s
+  static constexpr double kLift = 0.5;            ///< s
+  static constexpr double kPush = 1.0;            ///< s
+  static constexpr double kRepitch = 0.5;         ///< s
+  static constexpr int kOptions = 3;              ///< wheel landings and shifts tried per cycle
+  static constexpr double kOptionStep = 0.02;     ///< m, between two options
 
  private:
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
@@ -388,7 +390,9 @@ class BlockCrawl {
   //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
   //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
   //! of the path (5 on the slanted part); lift NaN when none.
-  [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const { return swing_path(p_.state(), which, land); }
+  [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
+    return swing_path(p_.state(), which, land);
+  }
   [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land) const {
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const double r = which == 1 ? model_.body.arm1.wheel_radius : Planner::kFootRadius;
@@ -497,7 +501,8 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   e.planned = p.planned();
   e.model.extra_worldbody = field.mjcf(o.friction);
   char buf[200];
-  std::snprintf(buf, sizeof(buf), "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",
+  std::snprintf(buf, sizeof(buf),
+                "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",
                 static_cast<unsigned long long>(seed), tallest * 1e3, Blocks::kCount, field.x_end() - field.x_start(),
                 field.x_start(), margin);
   e.terrain = buf;

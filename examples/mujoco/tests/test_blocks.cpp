@@ -142,7 +142,8 @@ TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
     o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
     arms::mujoco::Experiment e;
     std::string error;
-    ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error)) << "seed " << o.block_seed << " H " << o.block_height_mm << ": " << error;
+    ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error))
+        << "seed " << o.block_seed << " H " << o.block_height_mm << ": " << error;
     ASSERT_FALSE(e.planned.empty());
     EXPECT_GT(e.planned.back().x, e.reach_x);
   }
