@@ -310,7 +310,7 @@ class BlockCrawl {
     const double xt = p_.torso_x(), pitch = -st.pose.pitch;
     const robot::PassiveWheels& pw = masses_.passive;
     const Eigen::Vector3d ax = axle(pitch);
-    for (double x = std::min({xt + 0.25, target + 0.05, below}); x > xt + 0.01; x -= 0.002) {
+    for (double x = std::min({xt + kMaxPush, target + 0.05, below}); x > xt + 0.01; x -= 0.002) {
       if (!f_.rests_flat(x + ax.x(), pw.radius, kPassiveMargin)) continue;
       const double lifted = raised_height(xt, x, pitch);
       bool all = true;
@@ -380,6 +380,7 @@ class BlockCrawl {
   static constexpr double kWheelSwing = 0.9;      ///< s
   static constexpr double kLift = 0.5;            ///< s
   static constexpr double kPush = 1.0;            ///< s
+  static constexpr double kMaxPush = 0.12;        ///< m, the longest push
   static constexpr double kRepitch = 0.5;         ///< s
   static constexpr int kOptions = 3;              ///< wheel landings and shifts tried per cycle
   static constexpr double kOptionStep = 0.02;     ///< m, between two options
