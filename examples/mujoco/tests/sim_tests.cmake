@@ -37,6 +37,6 @@ else()
   arms_sim_test(exp6 run --experiment exp6)
   arms_sim_test(exp4 run --experiment exp4)
   arms_sim_test(exp7 run --experiment exp7)  # the whole 88 s course: about 11 s on an idle 2-core machine
-  # The crawl until the torso is past the field's far edge (at 83 s of the 94 s plan).
+  # The crawl until the torso is past the field's far edge (at 81 s of the 94 s plan).
   arms_sim_test(exp5 run --experiment exp5 --duration 86)
 endif()
