@@ -1,0 +1,514 @@
+// SPDX-License-Identifier: MIT
+//! @file
+//! exp5 (the paper's Exp. 5, block terrain) for arms_sim: the field of blocks (blocks.hpp) and the
+//! static crawl planned over it with the layout known (terrain.hpp's BasicTerrainPlanner).
+//!
+//! ## The crawl (BlockCrawl)
+//! No contact rolls over a block's edge: the wheel (r = 6 cm) and the passive wheels (r = 5 cm) cannot
+//! climb a face of 2-6 cm, and the wheel would slip on it. Every contact is set down on a flat spot of a
+//! top (Blocks::rests_flat(), a margin kept for the open loop) and held there while the others move; the
+//! torso's height is set by the passive wheels resting on the top under them. One cycle:
+//!   1. the feet step forward, one at a time, to x_B 0.19-0.25 m (ahead of the centre of mass, x_B about
+//!      0.13 m), the wheel, the passive wheels and the other foot supporting;
+//!   2. Arm 1 swings its wheel forward over the blocks to a flat spot it reaches, the feet and the passive
+//!      wheels supporting (the centre of mass behind the feet' line); where Arm 1 alone cannot (onto the
+//!      first block from the floor, down from the last), the torso pitches about the passive wheels'
+//!      axle first (nose-up with the wheel carried, nose-down with the wheel on its top);
+//!   3. the feet step back to x_B 0-0.09 m (behind the centre of mass);
+//!   4. Arms 1-3 lift the torso until the passive wheels clear the tops on their way by 1.5 cm, Arms 2
+//!      and 3 push it forward over the fixed feet and wheel (the support the wheel and the feet, the
+//!      centre of mass ahead of the feet' line) and set the passive wheels down on a flat spot.
+//! After 2 and 4 the torso pitches about the axle to the terrain's line between the passive wheels'
+//! contact and the wheel's (settled()), so Arm 1 stays near its nominal posture on any block.
+//! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
+//! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
+//! way), at the commanded points and at the feet raised by their radius as the runner commands them,
+//! along the whole path, so no choice asks for an unreachable keyframe. The choices (the wheel's landing
+//! and the push's length) are searched depth first, the farthest first (cross()). Static stability over
+//! the recorded support is checked at every 0.5 ms sample of the finished scenario
+//! (BasicTerrainPlanner::check_stability); build_exp5 refuses a plan that breaks it (exit 1).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "arms/kinematics.hpp"
+#include "arms/motion.hpp"
+#include "arms/robot.hpp"
+#include "mujoco/blocks.hpp"
+#include "mujoco/experiment.hpp"
+#include "mujoco/terrain.hpp"
+
+namespace arms::mujoco {
+
+namespace detail {
+
+//! The crawl over a Blocks field (file comment).
+class BlockCrawl {
+ public:
+  using Planner = BasicTerrainPlanner<Blocks>;
+  using State = Planner::State;
+  //! A swing's straight lift and the height of its top (swing_path()); lift NaN: none.
+  struct Swing {
+    double lift = std::numeric_limits<double>::quiet_NaN(), top = 0.0;
+  };
+
+  BlockCrawl(const Blocks& field, const motion::Stance& stance)
+      : f_(field), p_(field, stance), body_(model_.body), masses_(robot::arms_mass_properties(model_.body)) {}
+
+  [[nodiscard]] Planner& planner() noexcept { return p_; }
+  [[nodiscard]] bool ok() const noexcept { return ok_ && p_.ok(); }
+  [[nodiscard]] const std::string& message() const noexcept { return message_.empty() ? p_.message() : message_; }
+
+  //! Arms 1-3 reach `st` on their nominal branches with kMargin from every limit (file comment).
+  [[nodiscard]] bool reachable(const State& st) const {
+    for (int raised = 0; raised < 2; ++raised) {
+      kinematics::GroundContacts<double> c;
+      c.wheel = st.wheel_contact;
+      c.wheel_heading = st.wheel_heading;
+      c.foot2 = st.foot2;
+      c.foot3 = st.foot3;
+      if (raised == 1) {
+        c.foot2.z() += Planner::kFootRadius;
+        c.foot3.z() += Planner::kFootRadius;
+      }
+      const auto r = body_.torso_ik(st.pose, c, motion::nominal_joints());
+      for (std::size_t a = 0; a < 3; ++a) {
+        if (r.arm_status[a] != kinematics::IkStatus::kOk) return false;
+      }
+      for (std::size_t j = 0; j < 9; ++j) {
+        const robot::JointSpec& s = robot::kArmsJoints[j];
+        const double q = r.q[static_cast<Eigen::Index>(j)];
+        if (q < s.limits.angle_min + kMargin || q > s.limits.angle_max - kMargin) return false;
+      }
+      if (std::fabs(r.q[2]) > 1.0 || r.q[5] < 0.2 || r.q[8] < 0.2) return false;  // the nominal branches
+    }
+    return true;
+  }
+
+  //! The state of cross()'s search: cycles left to try, the farthest torso x reached and why it stopped.
+  struct Search {
+    int budget = 400;
+    double farthest = -1.0;
+    std::string why;
+  };
+  //! Crawls until the torso is at x >= target (file comment): a depth-first search over the cycles, the
+  //! farthest wheel landing and shift first (greedy), backtracking to the nearer options (kOptions
+  //! each) when a cycle has no way on, at most `search.budget` cycles tried in all. false: no way found
+  //! (c's message says how far it got).
+  static bool cross(BlockCrawl& c, double target, Search& search) {
+    const bool top = search.farthest < 0.0;
+    const bool found = cross_from(c, target, search);
+    if (!found && top) {
+      c.fail("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m: " + search.why,
+             c.p_.torso_x());
+    }
+    return found;
+  }
+
+ private:
+  static bool cross_from(BlockCrawl& c, double target, Search& search) {
+    const double xt = c.p_.torso_x();
+    if (xt >= target - 1e-9) return true;
+    if (xt > search.farthest) search.farthest = xt, search.why.clear();
+    if (--search.budget < 0) return false;
+    BlockCrawl a = c;
+    const auto stop = [&](const std::string& why) {
+      if (xt >= search.farthest && search.why.empty()) search.why = why;
+      return false;
+    };
+    if (!a.feet_to(0.19, 0.25, 0.21)) return stop(a.message());
+    const std::vector<WheelPlan> wheels = a.wheel_options();
+    if (wheels.empty()) return stop("no flat spot ahead for the wheel");
+    for (const WheelPlan& w : wheels) {
+      BlockCrawl b = a;
+      b.apply(w);
+      if (!b.feet_to(0.0, 0.09, 0.08)) {
+        stop(b.message());
+        continue;
+      }
+      const std::vector<double> shifts = b.shift_options(target);
+      if (shifts.empty()) stop("no flat spot reachable for the passive wheels");
+      for (double x : shifts) {
+        BlockCrawl d = b;
+        d.apply_shift(x);
+        if (!d.ok()) continue;
+        if (cross_from(d, target, search)) {
+          c = std::move(d);
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ public:
+  //! The passive wheels' axle in the ground frame relative to the torso origin at nose-up `pitch`.
+  [[nodiscard]] Eigen::Vector3d axle(double pitch) const noexcept {
+    kinematics::TorsoPose<double> pose;
+    pose.pitch = -pitch;
+    return pose.rotation() * Eigen::Vector3d(masses_.passive.axle_x, 0.0, masses_.passive.axle_z);
+  }
+  //! The nose-up pitch of the terrain between the passive wheels' and the wheel's contacts of `st` (the
+  //! torso pitched about the axle to it: the torso parallel to that line).
+  [[nodiscard]] double terrain_pitch(const State& st) const noexcept {
+    const Eigen::Vector3d a = axle(-st.pose.pitch);
+    const double xp = st.pose.x + a.x(), zp = st.pose.height + a.z() - masses_.passive.radius;
+    const Eigen::Vector3d& w = st.wheel_contact;
+    return std::atan2(w.z() - zp, w.x() - xp);
+  }
+  //! `st` pitched nose-up to `pitch` about the passive wheels' axle (BasicTerrainPlanner::pitch_up()).
+  [[nodiscard]] State pitched(const State& st, double pitch) const noexcept {
+    State s = st;
+    const Eigen::Vector3d g = st.pose.translation() + axle(-st.pose.pitch);
+    const Eigen::Vector3d t = g - axle(pitch);
+    s.pose.pitch = -pitch;
+    s.pose.x = t.x();
+    s.pose.height = t.z();
+    return s;
+  }
+  //! `st` (resting) pitched about the axle to the terrain's pitch, or 3/4 or 1/2 of the way there, the
+  //! first the arms reach (else `st`): Arm 1's wheel kept near its nominal height below the torso
+  //! wherever the blocks put it.
+  [[nodiscard]] State settled(const State& st) const {
+    const double target = terrain_pitch(st);
+    for (double f : {1.0, 0.75, 0.5}) {
+      const State s = pitched(st, -st.pose.pitch + f * (target + st.pose.pitch));
+      if (reachable(s)) return s;
+    }
+    return st;
+  }
+  //! Pitches the torso to settled().
+  void repitch() {
+    const State& st = p_.state();
+    const State s = settled(st);
+    if (std::fabs(s.pose.pitch - st.pose.pitch) < 1e-6) return;
+    const Eigen::Vector3d wheel = st.wheel_contact;
+    p_.pitch_up(-s.pose.pitch, kRepitch, false, wheel);
+  }
+
+  //! Steps each foot not yet in x_B [lo, hi] (torso frame, from the torso x) to the flat spot there
+  //! nearest x_B = pref (feet 3 then 2), along a swing_path(); spots flat also kLag behind first.
+  bool feet_to(double lo, double hi, double pref) {
+    for (int which : {3, 2}) {
+      const State& st = p_.state();
+      const double xt = p_.torso_x();
+      const Eigen::Vector3d now = which == 2 ? st.foot2 : st.foot3;
+      const double rel = now.x() - xt;
+      if (rel >= lo && rel <= hi && f_.rests_flat(now.x(), Planner::kFootRadius, kFootMargin)) continue;
+      double best = std::numeric_limits<double>::quiet_NaN();
+      Swing best_swing;
+      // Spots flat also kLag behind first (the lag, wheel_options()), then any.
+      for (int pass = 0; pass < 2 && std::isnan(best); ++pass) {
+        for (double x = xt + lo; x <= xt + hi + 1e-9; x += 0.002) {
+          if (!f_.rests_flat(x, Planner::kFootRadius, kFootMargin)) continue;
+          if (pass == 0 && !f_.rests_flat(x - kLag, Planner::kFootRadius, kFootMargin)) continue;
+          if (!std::isnan(best) && std::fabs(x - xt - pref) >= std::fabs(best - xt - pref)) continue;
+          const Swing w = swing_path(which, p_.foot_on_ground(x, now.y()));
+          if (std::isnan(w.lift)) continue;
+          best = x;
+          best_swing = w;
+        }
+      }
+      if (std::isnan(best)) return fail("no flat spot for foot " + std::to_string(which), xt);
+      swing(which, p_.foot_on_ground(best, now.y()), best_swing, kFootSwing);
+    }
+    return true;
+  }
+
+  //! The farthest flat spot ahead of the wheel of `st` that Arm 1 reaches along a swing_path() and from
+  //! which the torso can rise for the push (shift()): its x (NaN: none) and the swing.
+  [[nodiscard]] double wheel_landing(const State& st, Swing& swing,
+                                     double below = std::numeric_limits<double>::infinity(),
+                                     bool lag_safe = false) const {
+    const double xt = st.pose.x, r = model_.body.arm1.wheel_radius;
+    for (double x = std::min(xt + 0.60, below); x > st.wheel_contact.x() + 0.02; x -= 0.002) {
+      if (!f_.rests_flat(x, r, kWheelMargin)) continue;
+      if (lag_safe && !f_.rests_flat(x - kLag, r, kWheelMargin)) continue;
+      const Eigen::Vector3d land = p_.wheel_on_ground(x);
+      State raised = st;
+      raised.wheel_contact = land;
+      raised = settled(raised);  // as repitch() will set it
+      raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
+      if (!reachable(raised)) continue;
+      swing = swing_path(st, 1, land);
+      if (!std::isnan(swing.lift)) return x;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  //! How the wheel goes forward from a state: pitched nose-up by `pitch` > 0 about the axle first, the
+  //! wheel carried up with the torso (Arm 1 alone cannot lift it onto a block of about 6 cm from the
+  //! floor: theta11's limit, as in exp7), or nose-down by -pitch > 0 more than it is, the wheel on the
+  //! ground (which brings the floor after the last block within Arm 1's reach below the torso), or
+  //! neither (0); then swung to x. x NaN: no way.
+  struct WheelPlan {
+    double pitch = 0.0, x = std::numeric_limits<double>::quiet_NaN();
+    Swing swing;
+  };
+  [[nodiscard]] WheelPlan wheel_plan(const State& st, double below = std::numeric_limits<double>::infinity(),
+                                     bool lag_safe = false) const {
+    WheelPlan w;
+    w.x = wheel_landing(st, w.swing, below, lag_safe);
+    if (!std::isnan(w.x)) return w;
+    for (double pitch : {0.06, 0.1, 0.15, -0.04, -0.07, -0.1}) {
+      const State sp = pitch > 0.0 ? carried_up(st, pitch) : pitched(st, -st.pose.pitch + pitch);
+      if (!reachable(sp)) continue;
+      w.pitch = pitch;
+      w.x = wheel_landing(sp, w.swing, below, lag_safe);
+      if (!std::isnan(w.x)) return w;
+    }
+    w.x = std::numeric_limits<double>::quiet_NaN();
+    return w;
+  }
+  //! Up to kOptions wheel plans, the farthest first, at least kOptionStep apart, whose landing is flat
+  //! also kLag behind it (the open loop's torso lags its plan by 1-2.5 cm, measured, and the wheel is
+  //! placed from the torso: planned within the margin of a block's rear edge, it landed on the edge and
+  //! rolled off it, at mass x1.1), then up to kOptions more without that.
+  [[nodiscard]] std::vector<WheelPlan> wheel_options() const {
+    std::vector<WheelPlan> out;
+    for (const bool lag_safe : {true, false}) {
+      double below = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < kOptions; ++i) {
+        const WheelPlan w = wheel_plan(p_.state(), below, lag_safe);
+        if (std::isnan(w.x)) break;
+        const bool seen = std::any_of(out.begin(), out.end(), [&w](const WheelPlan& o) { return o.x == w.x; });
+        if (!seen) out.push_back(w);
+        below = w.x - kOptionStep;
+      }
+    }
+    return out;
+  }
+  //! Swings the wheel forward by `w`, then pitches the torso to settled().
+  void apply(const WheelPlan& w) {
+    if (w.pitch > 0.0) p_.pitch_up(w.pitch, kRepitch, true);
+    if (w.pitch < 0.0) {
+      const Eigen::Vector3d wheel = p_.state().wheel_contact;
+      p_.pitch_up(-p_.state().pose.pitch + w.pitch, kRepitch, false, wheel);
+    }
+    swing(1, p_.wheel_on_ground(w.x), w.swing, kWheelSwing);
+    repitch();
+  }
+  //! `st` pitched nose-up to `pitch` about the axle with the wheel carried (fixed in the torso frame).
+  [[nodiscard]] State carried_up(const State& st, double pitch) const {
+    State s = pitched(st, pitch);
+    s.wheel_contact =
+        motion::KeyframeBuilder::to_ground(s.pose, motion::KeyframeBuilder::to_torso(st.pose, st.wheel_contact));
+    return s;
+  }
+  //! The farthest torso x below `below` (and at most target + 0.05 m) to which the torso can be lifted
+  //! (the passive wheels kClearance over the tops on their way), moved forward, its pitch kept, and set
+  //! down, the passive wheels resting flat, the arms reaching every point of the way, and from which the
+  //! next cycle's wheel swing is possible (after repitch(); with the torso pitched first only if
+  //! `pitched_wheel`); NaN: none.
+  [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel) const {
+    const State st = p_.state();
+    Swing direct;
+    const double xt = p_.torso_x(), pitch = -st.pose.pitch;
+    const robot::PassiveWheels& pw = masses_.passive;
+    const Eigen::Vector3d ax = axle(pitch);
+    for (double x = std::min({xt + kMaxPush, target + 0.05, below}); x > xt + 0.01; x -= 0.002) {
+      if (!f_.rests_flat(x + ax.x(), pw.radius, kPassiveMargin)) continue;
+      const double lifted = raised_height(xt, x, pitch);
+      bool all = true;
+      for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+        State s = st;
+        s.pose.x = xt + w * (x - xt);
+        s.pose.height = lifted;
+        all = all && reachable(s);
+      }
+      State s = st;
+      s.pose.x = x;
+      s.pose.height = rest(x, pitch);
+      if (!all || !reachable(s)) continue;
+      if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct)))
+        continue;
+      return x;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart, from which the next
+  //! wheel swing needs no pitching, then up to kOptions from which it does.
+  [[nodiscard]] std::vector<double> shift_options(double target) const {
+    std::vector<double> out;
+    for (const bool pitched_wheel : {false, true}) {
+      double below = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < kOptions; ++i) {
+        const double x = shift_target(target, below, pitched_wheel);
+        if (std::isnan(x)) break;
+        if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+        below = x - kOptionStep;
+      }
+    }
+    return out;
+  }
+  //! The shift to torso x (shift_target()), then repitch().
+  void apply_shift(double x) {
+    const State st = p_.state();
+    const double xt = p_.torso_x(), pitch = -st.pose.pitch;
+    const double lifted = raised_height(xt, x, pitch);
+    p_.shift_torso(xt, lifted, kLift);
+    p_.shift_torso(x, lifted, kPush);
+    p_.shift_torso(x, rest(x, pitch), kLift);
+    repitch();
+  }
+
+  //! The torso height at torso x and nose-up `pitch` with the passive wheels resting on the terrain.
+  [[nodiscard]] double rest(double x, double pitch) const noexcept {
+    const Eigen::Vector3d a = axle(pitch);
+    return f_.sphere_centre_z(x + a.x(), masses_.passive.radius) - a.z();
+  }
+  //! The torso height that keeps the passive wheels kClearance over every top between torso x a and b.
+  [[nodiscard]] double raised_height(double a, double b, double pitch) const noexcept {
+    const robot::PassiveWheels& pw = masses_.passive;
+    const Eigen::Vector3d ax = axle(pitch);
+    const double top = f_.highest(std::min(a, b) + ax.x() - pw.radius, std::max(a, b) + ax.x() + pw.radius);
+    return std::max({top + pw.radius - ax.z() + kClearance, rest(a, pitch) + kClearance, rest(b, pitch) + kClearance});
+  }
+
+  static constexpr double kMargin = 0.04;         ///< rad, from every angle limit
+  static constexpr double kFootMargin = 0.01;     ///< m, the foot's flat spot, either side
+  static constexpr double kWheelMargin = 0.008;   ///< m
+  static constexpr double kPassiveMargin = 0.01;  ///< m
+  static constexpr double kLag = 0.015;           ///< m, wheel_options() prefers landings flat this far behind
+  static constexpr double kClearance = 0.015;     ///< m, over the tops in a swing or a lift
+  static constexpr double kSwingLift = 0.01;      ///< m, a swing's first lift, straight up
+  static constexpr double kFootSwing = 0.6;       ///< s
+  static constexpr double kWheelSwing = 0.9;      ///< s
+  static constexpr double kLift = 0.5;            ///< s
+  static constexpr double kPush = 1.0;            ///< s
+  static constexpr double kMaxPush = 0.12;        ///< m, the longest push
+  static constexpr double kRepitch = 0.5;         ///< s
+  static constexpr int kOptions = 3;              ///< wheel landings and shifts tried per cycle
+  static constexpr double kOptionStep = 0.02;     ///< m, between two options
+
+ private:
+  //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
+  //! `lift`, straight to `top` over `land`, straight down onto it (Swing). The lowest lift, then the
+  //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
+  //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
+  //! of the path (5 on the slanted part); lift NaN when none.
+  [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
+    return swing_path(p_.state(), which, land);
+  }
+  [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land) const {
+    const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
+    const double r = which == 1 ? model_.body.arm1.wheel_radius : Planner::kFootRadius;
+    State s = st;
+    Eigen::Vector3d& p = which == 1 ? s.wheel_contact : which == 2 ? s.foot2 : s.foot3;
+    p = land;
+    if (!reachable(s)) return {};
+    for (double l = kSwingLift; l < 0.08; l += 0.005) {
+      const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, l);
+      p = lift;
+      if (!reachable(s)) return {};  // higher lifts reach no better
+      for (double top = std::max(land.z(), lift.z()) + 0.005; top < land.z() + 0.12; top += 0.005) {
+        const Eigen::Vector3d over(land.x(), land.y(), top);
+        bool clear = true, reach = true;
+        for (double w = 0.0; w <= 1.0 + 1e-9 && clear; w += 0.05) {
+          const Eigen::Vector3d c = lift + w * (over - lift);
+          clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift;
+        }
+        if (!clear) continue;
+        for (double w : {0.25, 0.5, 0.75, 1.0}) {
+          p = lift + w * (over - lift);
+          reach = reach && reachable(s);
+        }
+        if (reach) return {l, top};
+      }
+    }
+    return {};
+  }
+  //! The swing of swing_path() in `duration` (0.2 up, 0.5 across, 0.3 down).
+  void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
+    const State& st = p_.state();
+    const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
+    const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, w.lift), over(land.x(), land.y(), w.top);
+    if (which == 1) {
+      p_.wheel_to(lift, 0.2 * duration);
+      p_.wheel_to(over, 0.5 * duration);
+      p_.wheel_to(land, 0.3 * duration);
+      return;
+    }
+    // Planner::swing() with no clearance holds the foot at the lift (its three keyframes there), then
+    // with lift_dx to the landing's x goes slanted to the top over the landing and down onto it.
+    p_.swing(which, lift, 0.2 * duration, 0.0);
+    p_.swing(which, land, 0.8 * duration, w.top - std::max(lift.z(), land.z()), land.x() - lift.x());
+  }
+  bool fail(const std::string& what, double x) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), " (torso at x = %.3f m)", x);
+    message_ = what + buf;
+    ok_ = false;
+    return false;
+  }
+
+  Blocks f_;
+  Planner p_;
+  motion::RobotModel model_{};
+  kinematics::WholeBody<double> body_;
+  robot::MassProperties masses_;
+  bool ok_ = true;
+  std::string message_;
+};
+
+}  // namespace detail
+
+//! exp5 (the paper's Exp. 5): across a field of blocks (--block-seed N, --block-height-mm H, 20-60,
+//! default 50; blocks.hpp) by the static crawl of exp5.hpp, every contact set down on a flat spot of a
+//! top, the torso lifted and pushed forward by Arms 2 and 3 (and Arm 1) with the passive wheels off.
+//! The field starts 2 cm ahead of Arm 1's wheel (8 cm ahead of its contact). Passing adds: the torso
+//! gets past the far edge of the field (x_end + 0.02 m).
+inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
+  e.name = "exp5";
+  const double tallest = (std::isnan(o.block_height_mm) ? 50.0 : o.block_height_mm) * 1e-3;
+  const std::uint64_t seed = o.block_seed < 0 ? 1 : static_cast<std::uint64_t>(o.block_seed);
+  const motion::Stance stance;
+  const double r = robot::arms_arm1<double>().wheel_radius;
+  const Blocks field = make_blocks(seed, tallest, stance.wheel_x + r + 0.02);
+  // Past the far edge with the passive wheels too, down on the floor behind it; where no way to that is
+  // found, the torso 5 cm past the edge, the passive wheels still on the last block.
+  detail::BlockCrawl crawl(field, stance);
+  detail::BlockCrawl::Search search;
+  if (!detail::BlockCrawl::cross(crawl, field.x_end() + 0.15 + 0.06, search)) {
+    crawl = detail::BlockCrawl(field, stance);
+    search = detail::BlockCrawl::Search{};
+    detail::BlockCrawl::cross(crawl, field.x_end() + 0.05, search);
+  }
+  auto& p = crawl.planner();
+  if (!crawl.ok()) {
+    error = "exp5 scenario: " + crawl.message();
+    return false;
+  }
+  const motion::Generated gen = p.finish();
+  if (!gen.ok()) {
+    error = "exp5 scenario: " + gen.message;
+    return false;
+  }
+  const auto [margin, when] = p.check_stability(gen.scenario);
+  if (!(margin >= motion::kRequiredStabilityMargin)) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "exp5 scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", margin,
+                  motion::kRequiredStabilityMargin, when);
+    error = buf;
+    return false;
+  }
+  e.scenario = gen.scenario;
+  e.stance = stance;
+  e.planned_min_height = stance.height;
+  e.planned = p.planned();
+  e.model.extra_worldbody = field.mjcf(o.friction);
+  char buf[200];
+  std::snprintf(buf, sizeof(buf),
+                "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",
+                static_cast<unsigned long long>(seed), tallest * 1e3, Blocks::kCount, field.x_end() - field.x_start(),
+                field.x_start(), margin);
+  e.terrain = buf;
+  e.reach_x = field.x_end() + 0.02;
+  return true;
+}
+
+}  // namespace arms::mujoco
