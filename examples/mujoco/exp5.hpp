@@ -483,24 +483,8 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
     error = "exp5 scenario: " + crawl.message();
     return false;
   }
-  const motion::Generated gen = p.finish();
-  if (!gen.ok()) {
-    error = "exp5 scenario: " + gen.message;
-    return false;
-  }
-  const auto [margin, when] = p.check_stability(gen.scenario);
-  if (!(margin >= motion::kRequiredStabilityMargin)) {
-    char buf[200];
-    std::snprintf(buf, sizeof(buf), "exp5 scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", margin,
-                  motion::kRequiredStabilityMargin, when);
-    error = buf;
-    return false;
-  }
-  e.scenario = gen.scenario;
-  e.stance = stance;
-  e.planned_min_height = stance.height;
-  e.planned = p.planned();
-  e.model.extra_worldbody = field.mjcf(o.friction);
+  double margin = 0.0;
+  if (!finish_terrain_plan(p, "exp5", stance, field.mjcf(o.friction), e, margin, error)) return false;
   char buf[200];
   std::snprintf(buf, sizeof(buf),
                 "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",

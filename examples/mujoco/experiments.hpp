@@ -690,24 +690,8 @@ inline bool build_exp7(const RunOptions& o, Experiment& e, std::string& error) {
     error = "exp7 scenario: " + p.message();
     return false;
   }
-  const motion::Generated gen = p.finish();
-  if (!gen.ok()) {
-    error = "exp7 scenario: " + gen.message;
-    return false;
-  }
-  const auto [margin, when] = p.check_stability(gen.scenario);
-  if (!(margin >= motion::kRequiredStabilityMargin)) {
-    char buf[200];
-    std::snprintf(buf, sizeof(buf), "exp7 scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", margin,
-                  motion::kRequiredStabilityMargin, when);
-    error = buf;
-    return false;
-  }
-  e.scenario = gen.scenario;
-  e.stance = stance;
-  e.planned_min_height = stance.height;
-  e.planned = p.planned();
-  e.model.extra_worldbody = g.mjcf(o.friction);
+  double margin = 0.0;
+  if (!finish_terrain_plan(p, "exp7", stance, g.mjcf(o.friction), e, margin, error)) return false;
   // PSMC's M for the legs' load: with Arm 1's wheel lifted (onto the step and down it) the feet carry the
   // front, up to 80 % of the robot, about 5 kg per leg, 0.14 m ahead of the hip: 5 x 0.14^2 = 0.1 kg m^2
   // at the hip pitch (theta22/32), 4 x the library's 0.025 (Arm 1's case, Experiment::psmc_inertia). With

@@ -56,6 +56,8 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -638,6 +640,34 @@ class BasicTerrainPlanner {
   std::vector<double> times_, xs_, pitches_, rates_;
   std::vector<std::uint8_t> masks_;
 };
+
+//! Ends a terrain experiment's plan (exp5, exp7): the scenario `p` generated, statically stable with the
+//! required margin at every sample, into `e` (scenario, stance, planned path, the terrain's world geoms).
+//! `margin` is the plan's smallest stability margin, m. false and `error` ("NAME scenario: ...") otherwise.
+template <class Terrain>
+bool finish_terrain_plan(BasicTerrainPlanner<Terrain>& p, const char* name, const motion::Stance& stance,
+                         std::string worldbody, Experiment& e, double& margin, std::string& error) {
+  const motion::Generated gen = p.finish();
+  if (!gen.ok()) {
+    error = std::string(name) + " scenario: " + gen.message;
+    return false;
+  }
+  double when = 0.0;
+  std::tie(margin, when) = p.check_stability(gen.scenario);
+  if (!(margin >= motion::kRequiredStabilityMargin)) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "%s scenario: statically unstable (margin %.3f m < %.3f m at t = %.2f s)", name,
+                  margin, motion::kRequiredStabilityMargin, when);
+    error = buf;
+    return false;
+  }
+  e.scenario = gen.scenario;
+  e.stance = stance;
+  e.planned_min_height = stance.height;
+  e.planned = p.planned();
+  e.model.extra_worldbody = std::move(worldbody);
+  return true;
+}
 
 //! The planner on exp7's step and lawn.
 using TerrainPlanner = BasicTerrainPlanner<StepLawn>;
