@@ -50,6 +50,6 @@ else()
   arms_sim_test(exp7 run --experiment exp7)  # the whole 98 s course: 10-13 s on an idle 2-core machine
   # The corner of its ranges at the low friction (the step-up, the lawn and the way back slipped there).
   arms_sim_test(exp7_friction_low run --experiment exp7 --friction 0.5 --slope-deg 10 --mass-scale 1.2)
-  # The crawl until the torso is past the field's far edge (at 81 s of the 94 s plan).
+  # The crawl until the torso is past the field's far edge (at 84 s of the 96 s plan).
   arms_sim_test(exp5 run --experiment exp5 --duration 86)
 endif()
