@@ -133,6 +133,36 @@ TEST(MujocoModel, InclinedFloorNormal) {
   }
 }
 
+// Runs exp4's experiment `e` (options `o`) to the end of its drive down's cruise, which ends 3 s before the
+// scenario (the ramp-down, the steer-out and the hold or lowering, 1 s each), and sums MuJoCo's normal
+// contact forces over the cruise's last 1 s: of every contact into total_n, of those whose robot body
+// `counts(m, body)` picks into part_n.
+template <class Counts>
+void sum_cruise_contact_forces(const arms::mujoco::RunOptions& o, arms::mujoco::Experiment& e, const Counts& counts,
+                               double& total_n, double& part_n) {
+  const double t_end_cruise = e.lead_in + (e.scenario.end_time() - e.scenario.start_time()) - 3.0;
+  e.hook = [&](arms::mujoco::World& w, double t) {
+    if (t < t_end_cruise - 1.0 || t > t_end_cruise) return;
+    const mjModel* m = w.model();
+    const mjData* d = w.data();
+    for (int i = 0; i < d->ncon; ++i) {
+      double f[6];
+      mj_contactForce(m, d, i, f);
+      const int g = d->contact[i].geom1 == 0 ? d->contact[i].geom2 : d->contact[i].geom1;
+      total_n += f[0];
+      if (counts(m, m->geom_bodyid[g])) part_n += f[0];
+    }
+  };
+  arms::mujoco::RunOptions run = o;
+  run.duration = t_end_cruise + 0.01;
+  arms::mujoco::Runner runner(run, e);
+  std::string error;
+  const bool ok = runner.setup(error);
+  EXPECT_TRUE(ok) << error;
+  if (ok) (void)runner.run(nullptr, 1);
+  e.hook = {};  // it refers to this call's locals
+}
+
 // The ground's friction is the option's, whatever the other geom's: a box (MuJoCo's default friction 1)
 // (flat: it would tip over only beyond mu 5) pushed across the floor at v0 slides v0^2 / (2 mu g) before it stops. Oracle: Coulomb's law. Before
 // the floor had priority, MuJoCo took the larger of the two coefficients and every mu < 1 slid as 1.
@@ -304,26 +334,9 @@ TEST(MujocoModel, Exp4WheelShareEqualsContactForces) {
     ASSERT_TRUE(arms::mujoco::build_experiment(o, e, error)) << error;
     // The drive down's cruise in run time: the last 1 s of the 3.8 s before the ramp-down (lead-in 1 s, walk,
     // lift 1 s, steer 1 s, ramp 1 s, cruise, ramp 1 s, steer 1 s, lower 1 s; the scenario ends at the lowering).
-    const double t_end_cruise = e.lead_in + (e.scenario.end_time() - e.scenario.start_time()) - 3.0;
     double wheel_n = 0.0, total_n = 0.0;
-    e.hook = [&](arms::mujoco::World& w, double t) {
-      if (t < t_end_cruise - 1.0 || t > t_end_cruise) return;
-      const mjModel* m = w.model();
-      const mjData* d = w.data();
-      const int wheel = mj_name2id(m, mjOBJ_BODY, "wheel");
-      for (int i = 0; i < d->ncon; ++i) {
-        double f[6];
-        mj_contactForce(m, d, i, f);
-        const int g = d->contact[i].geom1 == 0 ? d->contact[i].geom2 : d->contact[i].geom1;
-        total_n += f[0];
-        if (m->geom_bodyid[g] == wheel) wheel_n += f[0];
-      }
-    };
-    arms::mujoco::RunOptions run = o;
-    run.duration = t_end_cruise + 0.01;
-    arms::mujoco::Runner runner(run, e);
-    ASSERT_TRUE(runner.setup(error)) << error;
-    (void)runner.run(nullptr, 1);
+    sum_cruise_contact_forces(
+        o, e, [](const mjModel* m, int body) { return body == mj_name2id(m, mjOBJ_BODY, "wheel"); }, total_n, wheel_n);
     ASSERT_GT(total_n, 0.0);
     const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
     // The model's share at mid-cruise (the share is constant along the cruise: the posture is).
@@ -417,26 +430,11 @@ TEST(MujocoModel, Exp4LegsCarryTheTorsoOnSteepSlipperyInclines) {
   ASSERT_NE(e.terrain.find("feet on the ground"), std::string::npos) << e.terrain;
   // The drive's cruise in run time (after the lead-in): it ends 3 s before the scenario (the ramp-down, the steer-out
   // and the hold, 1 s each); the last 1 s of it.
-  const double t_end_cruise = e.lead_in + (e.scenario.end_time() - e.scenario.start_time()) - 3.0;
   double grip_n = 0.0, total_n = 0.0;
-  e.hook = [&](arms::mujoco::World& w, double t) {
-    if (t < t_end_cruise - 1.0 || t > t_end_cruise) return;
-    const mjModel* m = w.model();
-    const mjData* d = w.data();
-    for (int i = 0; i < d->ncon; ++i) {
-      double f[6];
-      mj_contactForce(m, d, i, f);
-      const int g = d->contact[i].geom1 == 0 ? d->contact[i].geom2 : d->contact[i].geom1;
-      const std::string body = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
-      total_n += f[0];
-      if (body.rfind("passive_wheel", 0) != 0) grip_n += f[0];
-    }
-  };
-  arms::mujoco::RunOptions run = o;
-  run.duration = t_end_cruise + 0.01;
-  arms::mujoco::Runner runner(run, e);
-  ASSERT_TRUE(runner.setup(error)) << error;
-  (void)runner.run(nullptr, 1);
+  sum_cruise_contact_forces(
+      o, e,
+      [](const mjModel* m, int body) { return std::string(mj_id2name(m, mjOBJ_BODY, body)).rfind("passive_wheel", 0) != 0; },
+      total_n, grip_n);
   ASSERT_GT(total_n, 0.0);
   const double th = o.slope_deg * 3.14159265358979323846 / 180.0;
   EXPECT_LE(1.0 - grip_n / total_n, 0.3) << "slope " << o.slope_deg << ", friction " << o.friction;
