@@ -29,7 +29,8 @@ TERRAIN_CASES = {
             [["--slope-deg", "15", "--friction", "0.75"], ["--slope-deg", "15", "--mass-scale", "1.2", "--friction", "0.75"]],
     "exp7": [["--step-mm", v] for v in ("40", "50", "60", "70")] + [["--slope-deg", v] for v in ("6", "10")] +
             [["--step-mm", "80", "--slope-deg", "10", "--friction", "0.5"],
-             ["--step-mm", "80", "--slope-deg", "10", "--mass-scale", "1.2", "--friction", "0.5"]],
+             ["--step-mm", "80", "--slope-deg", "10", "--mass-scale", "1.2", "--friction", "0.5"],
+             ["--step-mm", "80", "--slope-deg", "10", "--mass-scale", "0.8", "--friction", "0.5"]],
     "exp5": [["--block-height-mm", v] for v in ("20", "35", "60")] +
             [["--block-seed", v] for v in ("0", "7", "12345")] +
             [["--block-height-mm", "60", "--block-seed", v] for v in ("2", "9")] +
