@@ -127,8 +127,10 @@ class Filmstrip {
       error = "no offscreen buffer";
       return false;
     }
-    cam_.type = mjCAMERA_TRACKING;
-    cam_.trackbodyid = mj_name2id(world.model(), mjOBJ_BODY, "torso");
+    // A free camera aimed at the torso at every capture (capture()): MuJoCo's tracking camera moves its
+    // look-at point towards the body by a filtered step per scene update, and six updates in a run
+    // leave it behind a robot that has travelled a metre (exp5, exp7).
+    cam_.type = mjCAMERA_FREE;
     cam_.distance = 1.4;
     cam_.azimuth = azimuth_deg;
     cam_.elevation = -20.0;
@@ -147,6 +149,8 @@ class Filmstrip {
 #ifdef ARMS_SIM_OSMESA
     if (!ready_ || frames_.size() >= 6) return;
     mjrRect viewport = {0, 0, kWidth, kHeight};
+    const Eigen::Vector3d look = world.torso_position();
+    for (int i = 0; i < 3; ++i) cam_.lookat[i] = look[i];
     mjv_updateScene(world.model(), world.data(), &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
     mjr_render(viewport, &scn_, &con_);
     char label[32];
