@@ -820,4 +820,66 @@ TEST(RateQp, BackwardPassForThreeIsTheGeneralPassBitForBit) {
   check_backward3_is_general<float>(arms::test::scaled(20000), arms::test::kSeed + 42);
 }
 
+// The forward pass's packed row tests (detail::RowTester) against the portable
+// four tests (detail::row_bits_portable), bit for bit: u and a on, within a
+// few ulps of, and away from each bound, at every scale the rows meet, signed
+// zeros, infinities and NaN.
+template <typename Scalar>
+void check_row_tester_is_portable(long instances, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  const Scalar kNaN = std::numeric_limits<Scalar>::quiet_NaN();
+  const auto near = [&](Scalar x) {
+    Scalar y = x;
+    for (int k = pick(rng, 9) - 4; k != 0; k += (k > 0 ? -1 : 1)) y = std::nextafter(y, k > 0 ? kInf : -kInf);
+    return y;
+  };
+  const auto value = [&](Scalar lo_bound, Scalar hi_bound, Scalar scale) {
+    switch (pick(rng, 8)) {
+      case 0: return near(lo_bound);
+      case 1: return near(hi_bound);
+      case 2: return static_cast<Scalar>(lo_bound + static_cast<Scalar>(uniform(rng, -1.0, 1.0)) * scale * Scalar(2));
+      case 3: return static_cast<Scalar>(hi_bound + static_cast<Scalar>(uniform(rng, -1.0, 1.0)) * scale * Scalar(2));
+      case 4: return static_cast<Scalar>(uniform(rng, 2.0 * static_cast<double>(lo_bound), 2.0 * static_cast<double>(hi_bound)));
+      case 5: return pick(rng, 2) == 0 ? Scalar(0) : -Scalar(0);
+      case 6: return pick(rng, 3) == 0 ? kNaN : (pick(rng, 2) == 0 ? kInf : -kInf);
+      default: return static_cast<Scalar>(signed_log_uniform(rng, 1e-30, 1e3));
+    }
+  };
+  for (long n = 0; n < instances; ++n) {
+    const auto vl = static_cast<Scalar>(-log_uniform(rng, 1e-8, 1e2));
+    const auto vh = static_cast<Scalar>(log_uniform(rng, 1e-8, 1e2));
+    const auto al = static_cast<Scalar>(-log_uniform(rng, 1e-12, 1e2));
+    const auto ah = static_cast<Scalar>(log_uniform(rng, 1e-12, 1e2));
+    const Scalar eps4 = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
+    const Scalar v_scale = pick(rng, 10) == 0 ? value(vl, vh, vh) : eps4 * std::max(-vl, vh);
+    const qp::detail::RowTester<Scalar> tester(vl, vh, al, ah, v_scale);
+    for (int k = 0; k < 8; ++k) {
+      const Scalar u = value(vl, vh, v_scale);
+      const Scalar a = value(al, ah, eps4 * std::max(-al, ah));
+      const Scalar a_scale = pick(rng, 10) == 0 ? value(al, ah, ah) : eps4 * std::max(std::max(std::fabs(u), -al), ah);
+      const std::uint32_t packed = tester.bits(u, a, a_scale);
+      const std::uint32_t portable = qp::detail::row_bits_portable(u, a, vl, vh, al, ah, v_scale, a_scale);
+      // The four tests written out once more: the rounded difference, its
+      // magnitude by a sign test (not std::fabs), an ordered comparison.
+      std::uint32_t expected = 0;
+      const Scalar xs[4] = {u - vl, u - vh, a - al, a - ah};
+      const Scalar scales[4] = {v_scale, v_scale, a_scale, a_scale};
+      for (unsigned r = 0; r < 4; ++r) {
+        const Scalar x = xs[r];
+        const bool holds = !std::isnan(x) && !std::isnan(scales[r]) && (x < Scalar(0) ? -x : x) <= scales[r];
+        expected |= static_cast<std::uint32_t>(holds) << r;
+      }
+      ASSERT_EQ(portable, expected) << "instance " << n << ": u " << u << " a " << a;
+      ASSERT_EQ(packed, portable) << "instance " << n << ": u " << u << " a " << a << " vl " << vl << " vh " << vh
+                                  << " al " << al << " ah " << ah << " scales " << v_scale << " " << a_scale;
+    }
+  }
+}
+
+TEST(RateQp, PackedRowTestsAreThePortableOnesBitForBit) {
+  check_row_tester_is_portable<double>(arms::test::scaled(20000), arms::test::kSeed + 43);
+  check_row_tester_is_portable<float>(arms::test::scaled(20000), arms::test::kSeed + 44);
+}
+
 }  // namespace

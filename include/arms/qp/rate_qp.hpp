@@ -45,7 +45,8 @@
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
 //! Otherwise: 3 divisions (one per minimiser, after its piece is chosen,
 //! detail::backward3), at most 2 + 4 piece tests (G_1' has at most 3 pieces,
-//! G_0' at most 5), and the forward pass of 3 clamps with 12 row checks. The
+//! G_0' at most 5), and the forward pass of 3 clamps with 12 row checks
+//! (packed, two or four at a time, where SSE2 is there: detail::RowTester). The
 //! backward pass of N = 3 has no loop; no loop runs more than 3 times;
 //! nothing depends on the history. Counted per call on the realistic,
 //! busy and worst streams by benchmarks/bench_instructions.cpp (the README's
@@ -66,6 +67,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
+
+#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
+#include <emmintrin.h>
+#define ARMS_QP_SSE2_ROWS 1
+#endif
 
 namespace arms::qp {
 
@@ -293,6 +300,68 @@ void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weigh
   }
 }
 
+//! The four row bits of one horizon (bit k = RowKind k: velocity lower,
+//! velocity upper, acceleration lower, acceleration upper), each the test
+//! |x - bound| <= scale with x = u (velocity rows, scale v_scale) or x = a
+//! (acceleration rows, scale a_scale); every test is an ordered <=, false on
+//! NaN.
+template <typename Scalar>
+[[nodiscard]] inline std::uint32_t row_bits_portable(Scalar u, Scalar a, Scalar vl, Scalar vh, Scalar al, Scalar ah,
+                                                     Scalar v_scale, Scalar a_scale) noexcept {
+  const auto close = [](Scalar x, Scalar bound, Scalar scale) noexcept { return std::fabs(x - bound) <= scale; };
+  return static_cast<std::uint32_t>(close(u, vl, v_scale)) | (static_cast<std::uint32_t>(close(u, vh, v_scale)) << 1U) |
+         (static_cast<std::uint32_t>(close(a, al, a_scale)) << 2U) |
+         (static_cast<std::uint32_t>(close(a, ah, a_scale)) << 3U);
+}
+
+//! The row tests of the forward pass, for one problem's bounds: bits(u, a,
+//! a_scale) is row_bits_portable(u, a, vl, vh, al, ah, v_scale, a_scale).
+//! This is the portable form; where SSE2 is there, the specialisations below
+//! do the same subtraction, absolute value (clearing the sign bit, which is
+//! what std::fabs does) and ordered <= per lane, two or four rows at a time,
+//! so they give the same bits (NaN included), and their sign masks collect
+//! the bits without a branch or a setcc per row: about half the instructions
+//! of the forward pass's 12 row tests.
+template <typename Scalar>
+struct RowTester {
+  Scalar vl, vh, al, ah, v_scale;
+  RowTester(Scalar vl_, Scalar vh_, Scalar al_, Scalar ah_, Scalar v_scale_) noexcept
+      : vl(vl_), vh(vh_), al(al_), ah(ah_), v_scale(v_scale_) {}
+  [[nodiscard]] std::uint32_t bits(Scalar u, Scalar a, Scalar a_scale) const noexcept {
+    return row_bits_portable(u, a, vl, vh, al, ah, v_scale, a_scale);
+  }
+};
+
+#if defined(ARMS_QP_SSE2_ROWS)
+template <>
+struct RowTester<double> {
+  __m128d v_bounds, a_bounds, v_scale;
+  RowTester(double vl, double vh, double al, double ah, double scale) noexcept
+      : v_bounds(_mm_set_pd(vh, vl)), a_bounds(_mm_set_pd(ah, al)), v_scale(_mm_set1_pd(scale)) {}
+  [[nodiscard]] std::uint32_t bits(double u, double a, double a_scale) const noexcept {
+    const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    const __m128d v = _mm_and_pd(_mm_sub_pd(_mm_set1_pd(u), v_bounds), abs_mask);
+    const __m128d w = _mm_and_pd(_mm_sub_pd(_mm_set1_pd(a), a_bounds), abs_mask);
+    const int velocity = _mm_movemask_pd(_mm_cmple_pd(v, v_scale));
+    const int acceleration = _mm_movemask_pd(_mm_cmple_pd(w, _mm_set1_pd(a_scale)));
+    return static_cast<std::uint32_t>(velocity | (acceleration << 2));
+  }
+};
+
+template <>
+struct RowTester<float> {
+  __m128 bounds;
+  float v_scale;
+  RowTester(float vl, float vh, float al, float ah, float scale) noexcept
+      : bounds(_mm_set_ps(ah, al, vh, vl)), v_scale(scale) {}
+  [[nodiscard]] std::uint32_t bits(float u, float a, float a_scale) const noexcept {
+    const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128 x = _mm_and_ps(_mm_sub_ps(_mm_set_ps(a, a, u, u), bounds), abs_mask);
+    return static_cast<std::uint32_t>(_mm_movemask_ps(_mm_cmple_ps(x, _mm_set_ps(a_scale, a_scale, v_scale, v_scale))));
+  }
+};
+#endif
+
 //! N = 3, specialised: the same pieces, tests and clamps as the general
 //! backward pass (argmin, shift_and_add, argmin_shifted), formed by the same
 //! floating-point operations in the same order, so the result is the same
@@ -452,6 +521,85 @@ template <typename Scalar>
   m[0] = std::min(std::max(u0, vl), vh);
 }
 
+//! The targets in first differences, d_0 = c_0 - ref1, d_h = c_h - c_{h-1}:
+//! the unconstrained optimum is u = d.
+template <typename Scalar, std::size_t N>
+[[nodiscard]] std::array<Scalar, N> differences(const RateQpProblem<Scalar, N>& problem) noexcept {
+  std::array<Scalar, N> d{};
+  d[0] = problem.command[0] - problem.ref1;
+  for (std::size_t h = 1; h < N; ++h) d[h] = problem.command[h] - problem.command[h - 1];
+  return d;
+}
+
+//! solve() once the fast path has failed: the backward and the forward pass
+//! (the differences formed again, by the same operations: the same bits). Not
+//! inlined into solve(), so that the fast path is compiled on its own and
+//! small enough to be inlined into its caller: sharing one body, the compiler
+//! loaded the bounds for the packed row tests as pairs and unpacked them on the
+//! fast path too (6 instructions of every unmodified sample).
+template <typename Scalar, std::size_t N>
+[[gnu::noinline]] RateQpSolution<Scalar, N> solve_modified(const RateQpProblem<Scalar, N>& problem) noexcept {
+  constexpr int kN = static_cast<int>(N);
+  const Scalar vl = problem.step_min;
+  const Scalar vh = problem.step_max;
+  const Scalar al = problem.curvature_min;
+  const Scalar ah = problem.curvature_max;
+  const std::array<Scalar, N> d = differences(problem);
+  const Scalar p = problem.ref1 - problem.ref2;
+  RateQpSolution<Scalar, N> solution;
+
+  // Backward pass: m[h] = argmin over [vl, vh] of G_h. Two piece lists used
+  // in turn (G_h' in one, G_{h-1}' written into the other); G_0' is only
+  // scanned.
+  std::array<Scalar, N> m{};
+  if constexpr (N == 3) {
+    backward3(d, problem.weight, vl, vh, al, ah, m);
+  } else {
+    backward(d, problem.weight, vl, vh, al, ah, m);
+  }
+
+  // Forward pass: u_h = clamp(m_h, I(u_{h-1})). A row is reported active when
+  // it holds with equality to rounding (4 ulps of the quantities involved):
+  // at a kink two rows bind in exact arithmetic, but max(vl, u + al) picks one
+  // of two values that differ only by rounding.
+  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
+  const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
+  const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
+  const RowTester<Scalar> row_tester(vl, vh, al, ah, v_scale);
+  // The rows are collected in a local mask without branches: which rows
+  // hold varies from sample to sample, and a branch per row was mispredicted
+  // about once a sample on the worst stream.
+  RateQpStatus status = RateQpStatus::kModified;
+  std::uint32_t rows = 0;
+  Scalar previous = p;
+  Scalar phi_prev = problem.ref1;
+  for (int h = 0; h < kN; ++h) {
+    const Scalar lo_acc = previous + al;
+    const Scalar hi_acc = previous + ah;
+    const Scalar lo = std::max(vl, lo_acc);
+    const Scalar hi = std::min(vh, hi_acc);
+    const Scalar mh = m[static_cast<std::size_t>(h)];
+    Scalar u;
+    if (!(lo <= hi)) {
+      // Only from an invalid state (|p| far beyond the velocity limit):
+      // decelerate as hard as the acceleration rows allow.
+      status = RateQpStatus::kInfeasible;
+      u = (previous > vh) ? lo_acc : hi_acc;
+    } else {
+      u = std::min(std::max(mh, lo), hi);
+    }
+    const Scalar a = u - previous;
+    const Scalar a_scale = kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
+    rows |= row_tester.bits(u, a, a_scale) << static_cast<unsigned>(4 * h);
+    phi_prev = phi_prev + u;
+    solution.phi[static_cast<std::size_t>(h)] = phi_prev;
+    previous = u;
+  }
+  solution.active_rows = rows;
+  solution.status = status;
+  return solution;
+}
+
 }  // namespace detail
 
 //! Solves the step-1 QP exactly. O(N^2), no heap, no iteration.
@@ -478,11 +626,7 @@ template <typename Scalar, std::size_t N>
   const Scalar ah = problem.curvature_max;
 
   // Targets in first differences: the unconstrained optimum is u = d.
-  std::array<Scalar, N> d{};
-  d[0] = problem.command[0] - problem.ref1;
-  for (int h = 1; h < kN; ++h) {
-    d[static_cast<std::size_t>(h)] = problem.command[static_cast<std::size_t>(h)] - problem.command[static_cast<std::size_t>(h - 1)];
-  }
+  const std::array<Scalar, N> d = detail::differences(problem);
   const Scalar p = problem.ref1 - problem.ref2;
 
   RateQpSolution<Scalar, N> solution;
@@ -504,61 +648,7 @@ template <typename Scalar, std::size_t N>
     }
   }
 
-  // Backward pass: m[h] = argmin over [vl, vh] of G_h. Two piece lists used
-  // in turn (G_h' in one, G_{h-1}' written into the other); G_0' is only
-  // scanned.
-  std::array<Scalar, N> m{};
-  if constexpr (N == 3) {
-    detail::backward3(d, problem.weight, vl, vh, al, ah, m);
-  } else {
-    detail::backward(d, problem.weight, vl, vh, al, ah, m);
-  }
-
-  // Forward pass: u_h = clamp(m_h, I(u_{h-1})). A row is reported active when
-  // it holds with equality to rounding (4 ulps of the quantities involved):
-  // at a kink two rows bind in exact arithmetic, but max(vl, u + al) picks one
-  // of two values that differ only by rounding.
-  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
-  const auto close = [](Scalar x, Scalar bound, Scalar scale) noexcept { return std::fabs(x - bound) <= scale; };
-  const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
-  const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
-  // The rows are collected in a local mask without branches: which rows
-  // hold varies from sample to sample, and a branch per row was mispredicted
-  // about once a sample on the worst stream.
-  RateQpStatus status = RateQpStatus::kModified;
-  std::uint32_t rows = 0;
-  Scalar previous = p;
-  Scalar phi_prev = problem.ref1;
-  for (int h = 0; h < kN; ++h) {
-    const Scalar lo_acc = previous + al;
-    const Scalar hi_acc = previous + ah;
-    const Scalar lo = std::max(vl, lo_acc);
-    const Scalar hi = std::min(vh, hi_acc);
-    const Scalar mh = m[static_cast<std::size_t>(h)];
-    Scalar u;
-    if (!(lo <= hi)) {
-      // Only from an invalid state (|p| far beyond the velocity limit):
-      // decelerate as hard as the acceleration rows allow.
-      status = RateQpStatus::kInfeasible;
-      u = (previous > vh) ? lo_acc : hi_acc;
-    } else {
-      u = std::min(std::max(mh, lo), hi);
-    }
-    const Scalar a = u - previous;
-    const Scalar a_scale = kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
-    const auto bit = [](bool holds, int row, RowKind kind) noexcept {
-      return static_cast<std::uint32_t>(holds) << static_cast<unsigned>(4 * row + static_cast<int>(kind));
-    };
-    rows |= bit(close(u, vl, v_scale), h, RowKind::kVelocityLower) | bit(close(u, vh, v_scale), h, RowKind::kVelocityUpper) |
-            bit(close(a, al, a_scale), h, RowKind::kAccelerationLower) |
-            bit(close(a, ah, a_scale), h, RowKind::kAccelerationUpper);
-    phi_prev = phi_prev + u;
-    solution.phi[static_cast<std::size_t>(h)] = phi_prev;
-    previous = u;
-  }
-  solution.active_rows = rows;
-  solution.status = status;
-  return solution;
+  return detail::solve_modified(problem);
 }
 
 }  // namespace arms::qp

@@ -171,7 +171,7 @@ struct StopRates {
 //! estimate is off by at most one while the ratio is below 2^(digits - 3);
 //! the validated magnitudes keep it below 1 / (8 eps) (|u| <= 2 R, braking.hpp).
 template <typename Scalar>
-[[nodiscard]] StopPrediction<Scalar> predict_stop_step(Scalar phi, Scalar u, const StopRates<Scalar>& rates) noexcept {
+[[nodiscard, gnu::always_inline]] inline StopPrediction<Scalar> predict_stop_step(Scalar phi, Scalar u, const StopRates<Scalar>& rates) noexcept {
   StopPrediction<Scalar> out;
   if (arms::detail::exactly_equal(u, Scalar(0))) {
     out.stop_angle = phi;
@@ -243,12 +243,15 @@ class AngleLimitFilter {
       const Scalar braked = brake_step(ref1, ref2, period_, acceleration_min_, acceleration_max_);
       out.theta_ref = braked;
       using std::fabs;
-      if (u > Scalar(0) && out.prediction.stop_angle > hi) {  // towards the upper bound
-        const Scalar safe = ref1 + std::min(u, largest_safe_step(hi - ref1, brake_up_, fabs(ref1) + fabs(hi)));
-        if (safe > braked && braked >= ref1) out.theta_ref = safe;
-      } else if (u < Scalar(0) && out.prediction.stop_angle < lo) {  // mirror image
-        const Scalar safe = ref1 - std::min(-u, largest_safe_step(ref1 - lo, brake_down_, fabs(ref1) + fabs(lo)));
-        if (safe < braked && braked <= ref1) out.theta_ref = safe;
+      // Towards the upper bound, or the mirror image towards the lower one:
+      // one largest_safe_step for either direction (one copy of it inlined).
+      const bool up = u > Scalar(0);
+      if (up ? out.prediction.stop_angle > hi : (u < Scalar(0) && out.prediction.stop_angle < lo)) {
+        const Scalar limit = up ? hi : lo;
+        const Scalar gap = up ? hi - ref1 : ref1 - lo;
+        const Scalar step = std::min(up ? u : -u, largest_safe_step(gap, up ? brake_up_ : brake_down_, fabs(ref1) + fabs(limit)));
+        const Scalar safe = up ? ref1 + step : ref1 - step;
+        if (up ? (safe > braked && braked >= ref1) : (safe < braked && braked <= ref1)) out.theta_ref = safe;
       }
     }
     return out;

@@ -136,7 +136,7 @@ template <typename Scalar>
 //! largest step d >= 0 whose excursion d + D(d) is at most `gap` (0 when
 //! gap <= 0 or is NaN). `scale` = |theta_ref[k-1]| + |y|.
 template <typename Scalar>
-[[nodiscard]] Scalar largest_safe_step(Scalar gap, const BrakeRate<Scalar>& brake, Scalar scale) noexcept {
+[[nodiscard, gnu::always_inline]] inline Scalar largest_safe_step(Scalar gap, const BrakeRate<Scalar>& brake, Scalar scale) noexcept {
   if (!(gap > Scalar(0))) return Scalar(0);
   const Scalar q = gap * brake.inverse;
   Scalar m = std::floor((std::sqrt(Scalar(8) * q + Scalar(1)) - Scalar(1)) / Scalar(2));
