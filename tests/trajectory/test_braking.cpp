@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+#include "arms/detail/integer_round.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "support/test_config.hpp"
 
@@ -96,6 +97,44 @@ TEST(Braking, NoGapAndNoNaN) {
   EXPECT_EQ(arms::braking_distance(-1.0, rate), 0.0);
   // From rest one brake away: the whole gap in one step (D(A) = 0), less the margin.
   EXPECT_NEAR(arms::largest_safe_step(1e-4, rate, 2.0), 1e-4, 1e-14);
+}
+
+// detail::floor_value / ceil_value (the rounding braking.hpp and the stop
+// prediction use) against std::floor / std::ceil: the same value for every x,
+// bit for bit (sign included) for x >= +0, the only difference allowed being
+// the sign of a zero result. x: integers and their neighbours, halves, values
+// at and around 2^(digits-1) and 2^digits, every binade, infinities, NaN.
+template <typename Scalar>
+void check_integer_round(std::uint64_t seed, long count) {
+  std::mt19937_64 rng(seed);
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  const Scalar limit = std::ldexp(Scalar(1), std::numeric_limits<Scalar>::digits - 1);
+  const auto same = [](Scalar a, Scalar b, bool sign) {
+    if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+    return !(a < b) && !(b < a) && (!sign || std::signbit(a) == std::signbit(b));
+  };
+  std::uniform_int_distribution<int> kind(0, 6), exponent(-40, std::numeric_limits<Scalar>::digits + 3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (long n = 0; n < count; ++n) {
+    Scalar x{};
+    switch (kind(rng)) {
+      case 0: x = static_cast<Scalar>(std::floor(unit(rng) * 1e6)); break;
+      case 1: x = std::nextafter(static_cast<Scalar>(std::floor(unit(rng) * 1e6)), unit(rng) < 0.5 ? kInf : -kInf); break;
+      case 2: x = static_cast<Scalar>(std::floor(unit(rng) * 1e6)) + Scalar(0.5); break;
+      case 3: x = std::nextafter(limit * (unit(rng) < 0.5 ? Scalar(1) : Scalar(2)), unit(rng) < 0.5 ? kInf : Scalar(0)); break;
+      case 4: x = unit(rng) < 0.1 ? (unit(rng) < 0.5 ? kInf : std::numeric_limits<Scalar>::quiet_NaN()) : Scalar(0); break;
+      default: x = std::ldexp(static_cast<Scalar>(unit(rng)), exponent(rng)); break;
+    }
+    if (unit(rng) < 0.5) x = -x;
+    const bool nonnegative = !std::signbit(x);
+    ASSERT_TRUE(same(arms::detail::floor_value(x), std::floor(x), nonnegative)) << "floor of " << x;
+    ASSERT_TRUE(same(arms::detail::ceil_value(x), std::ceil(x), nonnegative)) << "ceil of " << x;
+  }
+}
+
+TEST(Braking, IntegerRoundingIsTheLibrarysBitForBit) {
+  check_integer_round<double>(arms::test::kSeed + 62, arms::test::scaled(200000));
+  check_integer_round<float>(arms::test::kSeed + 63, arms::test::scaled(200000));
 }
 
 }  // namespace

@@ -91,6 +91,7 @@
 #include <cmath>
 
 #include "arms/detail/exact_compare.hpp"
+#include "arms/detail/integer_round.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
@@ -183,7 +184,7 @@ template <typename Scalar>
     const Scalar w = start + (l - Scalar(1)) * rates.down;
     return u > Scalar(0) ? w <= Scalar(0) : w >= Scalar(0);
   };
-  Scalar l = Scalar(1) + std::ceil(start * rates.inverse);
+  Scalar l = Scalar(1) + arms::detail::ceil_value(start * rates.inverse);
   l = std::max(l, Scalar(2));  // l = 0 and l = 1 never satisfy the condition for u != 0
   if (!stops_by(l)) {
     l += Scalar(1);
@@ -229,7 +230,10 @@ class AngleLimitFilter {
   //! @param phi_ref phi_ref[k], rad
   //! @param ref1 theta_ref[k-1], rad
   //! @param ref2 theta_ref[k-2], rad
-  [[nodiscard]] AngleFilterResult<Scalar> filter(Scalar phi_ref, Scalar ref1, Scalar ref2) const noexcept {
+  //! Always inlined (its one caller is the composed step): as a call it spilled the caller's
+  //! state around it.
+  [[nodiscard, gnu::always_inline]] AngleFilterResult<Scalar> filter(Scalar phi_ref, Scalar ref1,
+                                                                     Scalar ref2) const noexcept {
     AngleFilterResult<Scalar> out;
     const Scalar u = phi_ref - ref1;
     out.prediction = predict_stop_step(phi_ref, u, u > Scalar(0) ? rates_up_ : rates_down_);

@@ -76,6 +76,8 @@
 #include <cmath>
 #include <limits>
 
+#include "arms/detail/integer_round.hpp"
+
 namespace arms {
 
 //! Margin kept by largest_safe_step, in ulps of |theta_ref[k-1]| + |y| per braking sample.
@@ -128,7 +130,7 @@ struct BrakeRate {
 template <typename Scalar>
 [[nodiscard]] Scalar braking_distance(Scalar p, const BrakeRate<Scalar>& brake) noexcept {
   if (!(p > Scalar(0))) return Scalar(0);
-  const Scalar n = std::floor(p * brake.inverse);
+  const Scalar n = arms::detail::floor_value(p * brake.inverse);
   return n * (p - brake.step * (n + Scalar(1)) / Scalar(2));
 }
 
@@ -139,7 +141,7 @@ template <typename Scalar>
 [[nodiscard, gnu::always_inline]] inline Scalar largest_safe_step(Scalar gap, const BrakeRate<Scalar>& brake, Scalar scale) noexcept {
   if (!(gap > Scalar(0))) return Scalar(0);
   const Scalar q = gap * brake.inverse;
-  Scalar m = std::floor((std::sqrt(Scalar(8) * q + Scalar(1)) - Scalar(1)) / Scalar(2));
+  Scalar m = arms::detail::floor_value((std::sqrt(Scalar(8) * q + Scalar(1)) - Scalar(1)) / Scalar(2));
   m = std::max(m, Scalar(0));
   if (m * (m + Scalar(1)) / Scalar(2) > q) {
     m -= Scalar(1);

@@ -128,6 +128,7 @@
 #include <limits>
 
 #include "arms/detail/exact_compare.hpp"
+#include "arms/detail/integer_round.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
@@ -277,7 +278,7 @@ class TargetLookahead {
   //! y? `brake` = A > 0 (per-sample velocity change when braking).
   [[nodiscard]] static bool is_safe(Scalar ref1, Scalar p, Scalar y, const BrakeRate<Scalar>& brake, Scalar scale) noexcept {
     if (!(p > Scalar(0))) return ref1 <= y;
-    const Scalar n = std::floor(p * brake.inverse);
+    const Scalar n = arms::detail::floor_value(p * brake.inverse);
     const Scalar distance = n * (p - brake.step * (n + Scalar(1)) / Scalar(2));
     const Scalar tol =
         static_cast<Scalar>(kSafeUlps) * std::numeric_limits<Scalar>::epsilon() * scale * (n + Scalar(1));
