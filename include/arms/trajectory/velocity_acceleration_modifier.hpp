@@ -73,22 +73,24 @@ class VelocityAccelerationModifier {
   //! Puts the modifier at rest at `angle` (rad): both commands and both
   //! references equal `angle`. The caller guarantees `angle` is finite.
   void reset(Scalar angle) noexcept {
-    command_ = {angle, angle};
-    ref1_ = angle;
-    ref2_ = angle;
+    problem_.command[1] = angle;
+    problem_.command[2] = angle;
+    problem_.ref1 = angle;
+    problem_.ref2 = angle;
   }
 
   //! Shifts in theta_cmd[k] and solves the QP for phi_ref[k]. Follow with accept().
   [[nodiscard]] VelocityAccelerationResult<Scalar> propose(Scalar command) noexcept {
     using std::isfinite;
-    problem_.command = {command_[0], command_[1], command};
-    problem_.ref1 = ref1_;
-    problem_.ref2 = ref2_;
-    command_ = {command_[1], command};
+    // The window and the references live in problem_ itself: shifted in place,
+    // not copied in from separate members every sample.
+    problem_.command[0] = problem_.command[1];
+    problem_.command[1] = problem_.command[2];
+    problem_.command[2] = command;
     VelocityAccelerationResult<Scalar> out;
     if (!isfinite(problem_.command[0]) || !isfinite(problem_.command[1]) || !isfinite(problem_.command[2])) {
       out.command_rejected = true;
-      out.phi_ref = brake_step(ref1_, ref2_, period_, acceleration_min_, acceleration_max_);
+      out.phi_ref = brake_step(problem_.ref1, problem_.ref2, period_, acceleration_min_, acceleration_max_);
       return out;
     }
     const qp::RateQpSolution<Scalar, 3> solution = qp::solve(problem_);
@@ -100,17 +102,18 @@ class VelocityAccelerationModifier {
 
   //! Records the final reference theta_ref[k] (after step 2).
   void accept(Scalar theta_ref) noexcept {
-    ref2_ = ref1_;
-    ref1_ = theta_ref;
+    problem_.ref2 = problem_.ref1;
+    problem_.ref1 = theta_ref;
   }
 
   //! Re-bases every stored angle (both commands, both references) by -offset, rad: the moving
   //! frame of an unlimited joint (JointTrajectoryModifier::shift() checks exactness and owns
   //! the proof). Each is rounded to nearest; the caller has checked the references are exact.
   void shift(Scalar offset) noexcept {
-    command_ = {command_[0] - offset, command_[1] - offset};
-    ref1_ -= offset;
-    ref2_ -= offset;
+    problem_.command[1] -= offset;
+    problem_.command[2] -= offset;
+    problem_.ref1 -= offset;
+    problem_.ref2 -= offset;
   }
 
   //! propose() then accept(phi_ref): step 1 alone (the wheel).
@@ -120,15 +123,14 @@ class VelocityAccelerationModifier {
     return out;
   }
 
-  [[nodiscard]] Scalar ref1() const noexcept { return ref1_; }  ///< theta_ref[k-1], rad
-  [[nodiscard]] Scalar ref2() const noexcept { return ref2_; }  ///< theta_ref[k-2], rad
+  [[nodiscard]] Scalar ref1() const noexcept { return problem_.ref1; }  ///< theta_ref[k-1], rad
+  [[nodiscard]] Scalar ref2() const noexcept { return problem_.ref2; }  ///< theta_ref[k-2], rad
   [[nodiscard]] Scalar period() const noexcept { return period_; }  ///< T, s
 
  private:
+  // The QP instance, which is also the state: command[1], command[2] are theta_cmd[k-2],
+  // theta_cmd[k-1] before the next propose(); ref1, ref2 are theta_ref[k-1], theta_ref[k-2].
   qp::RateQpProblem<Scalar, 3> problem_{};
-  std::array<Scalar, 2> command_{};  // theta_cmd[k-2], theta_cmd[k-1] before the next propose()
-  Scalar ref1_ = Scalar(0);
-  Scalar ref2_ = Scalar(0);
   Scalar period_ = Scalar(1);
   Scalar acceleration_min_ = Scalar(-1);
   Scalar acceleration_max_ = Scalar(1);
