@@ -91,6 +91,7 @@
 #include <cmath>
 
 #include "arms/detail/exact_compare.hpp"
+#include "arms/detail/integer_round.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
 
@@ -171,7 +172,7 @@ struct StopRates {
 //! estimate is off by at most one while the ratio is below 2^(digits - 3);
 //! the validated magnitudes keep it below 1 / (8 eps) (|u| <= 2 R, braking.hpp).
 template <typename Scalar>
-[[nodiscard]] StopPrediction<Scalar> predict_stop_step(Scalar phi, Scalar u, const StopRates<Scalar>& rates) noexcept {
+[[nodiscard, gnu::always_inline]] inline StopPrediction<Scalar> predict_stop_step(Scalar phi, Scalar u, const StopRates<Scalar>& rates) noexcept {
   StopPrediction<Scalar> out;
   if (arms::detail::exactly_equal(u, Scalar(0))) {
     out.stop_angle = phi;
@@ -183,7 +184,7 @@ template <typename Scalar>
     const Scalar w = start + (l - Scalar(1)) * rates.down;
     return u > Scalar(0) ? w <= Scalar(0) : w >= Scalar(0);
   };
-  Scalar l = Scalar(1) + std::ceil(start * rates.inverse);
+  Scalar l = Scalar(1) + arms::detail::ceil_value(start * rates.inverse);
   l = std::max(l, Scalar(2));  // l = 0 and l = 1 never satisfy the condition for u != 0
   if (!stops_by(l)) {
     l += Scalar(1);
@@ -229,7 +230,10 @@ class AngleLimitFilter {
   //! @param phi_ref phi_ref[k], rad
   //! @param ref1 theta_ref[k-1], rad
   //! @param ref2 theta_ref[k-2], rad
-  [[nodiscard]] AngleFilterResult<Scalar> filter(Scalar phi_ref, Scalar ref1, Scalar ref2) const noexcept {
+  //! Always inlined (its one caller is the composed step): as a call it spilled the caller's
+  //! state around it.
+  [[nodiscard, gnu::always_inline]] AngleFilterResult<Scalar> filter(Scalar phi_ref, Scalar ref1,
+                                                                     Scalar ref2) const noexcept {
     AngleFilterResult<Scalar> out;
     const Scalar u = phi_ref - ref1;
     out.prediction = predict_stop_step(phi_ref, u, u > Scalar(0) ? rates_up_ : rates_down_);
@@ -243,12 +247,15 @@ class AngleLimitFilter {
       const Scalar braked = brake_step(ref1, ref2, period_, acceleration_min_, acceleration_max_);
       out.theta_ref = braked;
       using std::fabs;
-      if (u > Scalar(0) && out.prediction.stop_angle > hi) {  // towards the upper bound
-        const Scalar safe = ref1 + std::min(u, largest_safe_step(hi - ref1, brake_up_, fabs(ref1) + fabs(hi)));
-        if (safe > braked && braked >= ref1) out.theta_ref = safe;
-      } else if (u < Scalar(0) && out.prediction.stop_angle < lo) {  // mirror image
-        const Scalar safe = ref1 - std::min(-u, largest_safe_step(ref1 - lo, brake_down_, fabs(ref1) + fabs(lo)));
-        if (safe < braked && braked <= ref1) out.theta_ref = safe;
+      // Towards the upper bound, or the mirror image towards the lower one:
+      // one largest_safe_step for either direction (one copy of it inlined).
+      const bool up = u > Scalar(0);
+      if (up ? out.prediction.stop_angle > hi : (u < Scalar(0) && out.prediction.stop_angle < lo)) {
+        const Scalar limit = up ? hi : lo;
+        const Scalar gap = up ? hi - ref1 : ref1 - lo;
+        const Scalar step = std::min(up ? u : -u, largest_safe_step(gap, up ? brake_up_ : brake_down_, fabs(ref1) + fabs(limit)));
+        const Scalar safe = up ? ref1 + step : ref1 - step;
+        if (up ? (safe > braked && braked >= ref1) : (safe < braked && braked <= ref1)) out.theta_ref = safe;
       }
     }
     return out;
