@@ -42,7 +42,8 @@ endif()
 if(ARMS_BUILD_TESTS AND TARGET arms_test_support)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_executable(mujoco_test_model tests/test_model.cpp tests/test_terrain.cpp tests/test_blocks.cpp)
+  add_executable(mujoco_test_model tests/test_model.cpp tests/test_terrain.cpp tests/test_blocks.cpp
+                                 tests/test_crawl_feedback.cpp)
   target_link_libraries(mujoco_test_model PRIVATE arms_mujoco arms_test_support)
   if(ARMS_SANITIZE)  # the closed-loop run in the model test is skipped there, as the sim tests are
     target_compile_definitions(mujoco_test_model PRIVATE ARMS_SANITIZED_BUILD=1)

@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -40,6 +41,7 @@
 #include "arms/motion.hpp"
 #include "arms/robot.hpp"
 #include "mujoco/blocks.hpp"
+#include "mujoco/crawl_feedback.hpp"
 #include "mujoco/experiment.hpp"
 #include "mujoco/terrain.hpp"
 
@@ -457,6 +459,16 @@ class BlockCrawl {
 
 }  // namespace detail
 
+//! exp5's feedback (crawl_feedback.hpp) on the plan of `p`, its estimate's noise from --seed.
+inline void add_crawl_feedback(const detail::BlockCrawl::Planner& p, const RunOptions& o, Experiment& e) {
+  std::vector<detail::CrawlFeedback::Key> keys;
+  keys.reserve(p.keys().size());
+  for (const auto& k : p.keys()) keys.push_back({k.t, k.pose, k.support});
+  auto fb = std::make_shared<detail::CrawlFeedback>(std::move(keys), e.lead_in);
+  fb->seed(o.seed);
+  e.feedback = [fb](World& w, double t, robot::RobotCommand<double>& c) { fb->apply(w, t, c); };
+}
+
 //! exp5 (the paper's Exp. 5): across a field of blocks (--block-seed N, --block-height-mm H, 20-60,
 //! default 50; blocks.hpp) by the static crawl of exp5.hpp, every contact set down on a flat spot of a
 //! top, the torso lifted and pushed forward by Arms 2 and 3 (and Arm 1) with the passive wheels off.
@@ -492,6 +504,7 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
                 field.x_start(), margin);
   e.terrain = buf;
   e.reach_x = field.x_end() + 0.02;
+  add_crawl_feedback(p, o, e);
   return true;
 }
 

@@ -514,6 +514,14 @@ class BasicTerrainPlanner {
     double t0 = 0.0, t1 = 0.0, wx0 = 0.0, wx1 = 0.0, turn = 0.0;
   };
   [[nodiscard]] const std::vector<Roll>& rolls() const noexcept { return rolls_; }
+  //! One keyframe as planned: its time (s, from the scenario's start), the torso's pose (ground frame) and
+  //! the support during the segment that ends at it (SupportBits; the first keyframe's: kAll).
+  struct PlanKey {
+    double t = 0.0;
+    kinematics::TorsoPose<double> pose;
+    std::uint8_t support = kAll;
+  };
+  [[nodiscard]] const std::vector<PlanKey>& keys() const noexcept { return keys_; }
 
   static constexpr double kFootRadius = 0.015;  ///< ModelOptions::foot_radius
   Eigen::Vector3d lifted2_ = Eigen::Vector3d(0.20, -0.20, -0.12);  ///< torso frame (DriveParameters' lifted_foot)
@@ -534,6 +542,7 @@ class BasicTerrainPlanner {
     xs_.push_back(st_.pose.x);
     pitches_.push_back(st_.pose.pitch);
     masks_.push_back(mask);
+    keys_.push_back(PlanKey{t, st_.pose, mask});
   }
 
   //! The wheel centre's path on the terrain from course x a to b: its length (signed like b - a), m.
@@ -637,6 +646,7 @@ class BasicTerrainPlanner {
   kinematics::WholeBody<double> whole_{model_.body};
   mutable Eigen::Matrix<double, kinematics::kArmJointCount, 1> com_seed_ = motion::nominal_joints();
   std::vector<Roll> rolls_;
+  std::vector<PlanKey> keys_;
   std::vector<double> times_, xs_, pitches_, rates_;
   std::vector<std::uint8_t> masks_;
 };
