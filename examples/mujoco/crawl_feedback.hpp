@@ -173,6 +173,7 @@ class CrawlFeedback {
       psi_ = 0.0;
       last_support_ = support;
     }
+    const double d_before = d_, psi_before = psi_;
     update_correction(support, dt, r_est, plan.yaw);
     const double yaw_est = yaw_of(r_est);
     for (std::size_t i = 0; i < 3; ++i) {
@@ -209,7 +210,10 @@ class CrawlFeedback {
         if (i == 0) c.arm1.heading = hold_heading;
       }
     }
-    if (guard_reach) guard(planned_command, c);
+    if (guard_reach && guard(planned_command, c, support)) {  // held back: D not to grow on (no wind-up)
+      if (std::fabs(d_) > std::fabs(d_before)) d_ = d_before, v_ = 0.0;
+      if (std::fabs(psi_) > std::fabs(psi_before)) psi_ = psi_before, w_ = 0.0;
+    }
   }
 
   //! c_plan moved along the torso's x so that through the estimated pose its world x is the planned world
@@ -330,40 +334,64 @@ class CrawlFeedback {
   //! The reach guard (file comment): each arm's corrected command moved back towards the plan's (bisection,
   //! kGuardSteps halvings) until its IK is on the plan's branch and as far from its limits as kGuardSlack
   //! or the plan's own command.
-  void guard(const robot::RobotCommand<double>& plan, robot::RobotCommand<double>& c) noexcept {
+  //! Returns true when it held the stance contacts back (they share one fraction of their correction, so
+  //! that the arms do not fight: the largest that every stance arm fits; a swinging arm has its own). Then
+  //! the wheel's angle command is turned by the change of Arm 1's fork angle (theta11, theta12) the
+  //! correction makes, as the planner's "Rolling" does for the plan's own postures, so that the stance wheel
+  //! rolls with the correction instead of being dragged.
+  bool guard(const robot::RobotCommand<double>& plan, robot::RobotCommand<double>& c, std::uint8_t support) noexcept {
     const std::array<const Eigen::Vector3d*, 3> pp{&plan.arm1.position, &plan.arm2, &plan.arm3};
     std::array<Eigen::Vector3d*, 3> cc{&c.arm1.position, &c.arm2, &c.arm3};
+    std::array<double, 3> lambda{{1.0, 1.0, 1.0}};
+    std::array<int, 3> branch{{-1, -1, -1}};
+    std::array<double, 3> s_plan{{0.0, 0.0, 0.0}};
+    std::array<bool, 3> plan_ok{{false, false, false}};
+    Eigen::Vector3d q_plan1 = q_[0], q, qp;
+    const double full_heading = c.arm1.heading;
+    const auto command = [&](std::size_t i, double l) {
+      robot::RobotCommand<double> t = c;
+      Eigen::Vector3d& tp = i == 0 ? t.arm1.position : i == 1 ? t.arm2 : t.arm3;
+      tp = *pp[i] + l * (*cc[i] - *pp[i]);
+      if (i == 0) t.arm1.heading = plan.arm1.heading + l * (full_heading - plan.arm1.heading);
+      return t;
+    };
     for (std::size_t i = 0; i < 3; ++i) {
-      Eigen::Vector3d q_plan, q;
-      int branch = -1, b = -1;
-      double s_plan = 0.0, s = 0.0;
-      const bool plan_ok = fits(i, plan, -1, -1e9, q_plan, branch, s_plan);
-      if (!plan_ok) {  // the plan's own command: nothing to keep to
-        q_[i] = q_plan;
-        continue;
-      }
-      if (fits(i, c, branch, s_plan, q, b, s)) {
-        q_[i] = q;
-        continue;
-      }
-      ++guarded_;
-      const Eigen::Vector3d full = *cc[i];
-      const double full_heading = c.arm1.heading;
+      int b = -1;
+      double sl = 0.0;
+      plan_ok[i] = fits(i, plan, -1, -1e9, qp, branch[i], s_plan[i]);
+      if (i == 0) q_plan1 = qp;
+      if (!plan_ok[i] || fits(i, c, branch[i], s_plan[i], q, b, sl)) continue;  // nothing to keep to, or fits
       double lo = 0.0, hi = 1.0;
-      robot::RobotCommand<double> trial = c;
-      Eigen::Vector3d* tp = i == 0 ? &trial.arm1.position : i == 1 ? &trial.arm2 : &trial.arm3;
       for (int k = 0; k < kGuardSteps; ++k) {
         const double mid = 0.5 * (lo + hi);
-        *tp = *pp[i] + mid * (full - *pp[i]);
-        if (i == 0) trial.arm1.heading = plan.arm1.heading + mid * (full_heading - plan.arm1.heading);
-        (fits(i, trial, branch, s_plan, q, b, s) ? lo : hi) = mid;
+        (fits(i, command(i, mid), branch[i], s_plan[i], q, b, sl) ? lo : hi) = mid;
       }
-      *cc[i] = *pp[i] + lo * (full - *pp[i]);
-      *tp = *cc[i];
-      if (i == 0) trial.arm1.heading = c.arm1.heading = plan.arm1.heading + lo * (full_heading - plan.arm1.heading);
-      (void)fits(i, trial, branch, s_plan, q, b, s);
+      lambda[i] = lo;
+    }
+    double stance = 1.0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      if ((support & kBits[i]) != 0 && !contacts_[i].swinging) stance = std::min(stance, lambda[i]);
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      const bool in_stance = (support & kBits[i]) != 0 && !contacts_[i].swinging;
+      const double l = in_stance ? stance : lambda[i];
+      const robot::RobotCommand<double> t = command(i, l);
+      if (l < 1.0) {
+        *cc[i] = i == 0 ? t.arm1.position : i == 1 ? t.arm2 : t.arm3;
+        if (i == 0) c.arm1.heading = t.arm1.heading;
+      }
+      int b = -1;
+      double sl = 0.0;
+      (void)fits(i, c, plan_ok[i] ? branch[i] : -1, -1e9, q, b, sl);
       q_[i] = q;
     }
+    if (plan_ok[0]) {
+      const auto& sign = body_.arm1.axis_sign;
+      c.wheel_angle -= sign[0] * (q_[0][0] - q_plan1[0]) + sign[1] * (q_[0][1] - q_plan1[1]);
+    }
+    const bool held_back = stance < 1.0;
+    if (held_back) ++guarded_;
+    return held_back;
   }
 
   static constexpr double kGuardSlack = 0.03;  ///< rad

@@ -218,7 +218,8 @@ TEST(CrawlFeedback, TorsoCorrectionIsBoundedAndTakesUpTheLag) {
 // The reach guard: the torso off its plan by 4 cm and 0.05 rad, the passive wheels off all along, so the
 // correction grows to its bound; every arm's output command, by its own IK (seeded with the angles the
 // plan's command was made from), is on the plan's branch, reachable and at least kGuardSlack from every
-// limit (or no closer than the plan's command), and within the correction's reach of the plan's command.
+// limit (or no closer than the plan's command), and within the correction's reach of the plan's command;
+// where the guard binds, the correction stops growing (no wind-up).
 // Postures drawn near Arm 1's theta12 limit (the guard must act: guarded() > 0) and in the interior (the
 // correction passes untouched).
 TEST(CrawlFeedback, ReachGuardKeepsEveryArmOffItsLimits) {
@@ -274,7 +275,11 @@ TEST(CrawlFeedback, ReachGuardKeepsEveryArmOffItsLimits) {
     } else {
       EXPECT_EQ(fb.guarded(), 0) << "trial " << trial;
     }
-    EXPECT_GT(std::fabs(fb.correction()), 0.02) << "the correction grew, trial " << trial;
+    if (near_limit) {  // no wind-up: D stops growing where the guard holds the stance contacts back
+      EXPECT_LT(std::fabs(fb.correction()), 0.02) << "trial " << trial;
+    } else {
+      EXPECT_GT(std::fabs(fb.correction()), 0.02) << "the correction grew, trial " << trial;
+    }
   }
 }
 
