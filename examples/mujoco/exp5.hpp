@@ -27,6 +27,9 @@
 //! and the push's length) are searched depth first, the farthest first (cross()). Static stability over
 //! the recorded support is checked at every 0.5 ms sample of the finished scenario
 //! (BasicTerrainPlanner::check_stability); build_exp5 refuses a plan that breaks it (exit 1).
+//! In the run the contacts are placed from a pose estimate of the torso and its lag behind the plan is
+//! taken up while the legs carry it (crawl_feedback.hpp, add_crawl_feedback()): open loop the torso fell
+//! behind by up to 2.4 cm and the contacts landed up to 5 cm off their flat spots.
 #pragma once
 
 #include <algorithm>
