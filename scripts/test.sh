@@ -15,10 +15,11 @@ if [[ $mode == sanitize ]]; then
   # -g1 (line tables: the sanitizers' stack traces keep function, file and line) instead of
   # RelWithDebInfo's full -g: the debug information of the Eigen-heavy tests was about 40 % of
   # this build's compile time; same -O2, so the tests run as fast as before. The Cortex-M7 image
-  # is a cross build the sanitizers do not reach: the Release build runs it.
+  # is a cross build the sanitizers do not reach: the Release build runs it. The fuzz targets'
+  # replays are left out: scripts/fuzz.sh runs the same inputs under clang's ASan + UBSan.
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
         -DARMS_WARNINGS_AS_ERRORS=ON -DARMS_SANITIZE=address,undefined -DARMS_BUILD_BENCHMARKS=OFF \
-        -DARMS_WITH_CORTEX_M7=OFF >/dev/null
+        -DARMS_WITH_CORTEX_M7=OFF -DARMS_FUZZ_REPLAYS=OFF >/dev/null
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 else
   build=build
