@@ -122,20 +122,42 @@ class BlockCrawl {
       return false;
     };
     if (!a.feet_to(0.19, 0.25, 0.21)) return stop(a.message());
-    const std::vector<WheelPlan> wheels = a.wheel_options();
-    if (wheels.empty()) return stop("no flat spot ahead for the wheel");
-    for (const WheelPlan& w : wheels) {
+    // The plain options first; the ones that need a slanted lift (kSlant) only when none of them leads
+    // across, each generated only then (they cost a second IK scan).
+    std::vector<WheelPlan> wheels = a.wheel_options(false);
+    for (std::size_t i = 0, plain = wheels.size(); i <= wheels.size(); ++i) {
+      if (i == wheels.size()) {
+        if (i != plain) break;
+        for (const WheelPlan& w : a.wheel_options(true)) {
+          const bool seen = std::any_of(wheels.begin(), wheels.end(),
+                                        [&w](const WheelPlan& o) { return o.x == w.x && o.pitch == w.pitch; });
+          if (!seen) wheels.push_back(w);
+        }
+        if (i == wheels.size()) break;
+      }
+      const WheelPlan w = wheels[i];
       BlockCrawl b = a;
       b.apply(w);
       if (!b.feet_to(0.0, 0.09, 0.08)) {
         stop(b.message());
         continue;
       }
-      const std::vector<double> shifts = b.shift_options(target);
-      if (shifts.empty()) stop("no flat spot reachable for the passive wheels");
-      for (double x : shifts) {
+      std::vector<Shift> shifts = b.shift_options(target, false);
+      for (std::size_t k = 0, plain_shifts = shifts.size(); k <= shifts.size(); ++k) {
+        if (k == shifts.size()) {
+          if (k != plain_shifts) break;
+          for (const Shift& x : b.shift_options(target, true)) {
+            const bool seen = std::any_of(shifts.begin(), shifts.end(),
+                                          [&x](const Shift& o) { return o.x == x.x && o.slant == x.slant; });
+            if (!seen) shifts.push_back(x);
+          }
+          if (k == shifts.size()) {
+            if (k == 0) stop("no flat spot reachable for the passive wheels");
+            break;
+          }
+        }
         BlockCrawl d = b;
-        d.apply_shift(x);
+        d.apply_shift(shifts[k].x, shifts[k].slant);
         if (!d.ok()) continue;
         if (cross_from(d, target, search)) {
           c = std::move(d);
@@ -143,6 +165,7 @@ class BlockCrawl {
         }
       }
     }
+    if (wheels.empty()) return stop("no flat spot ahead for the wheel");
     return false;
   }
 
@@ -221,10 +244,11 @@ class BlockCrawl {
   }
 
   //! The farthest flat spot ahead of the wheel of `st` that Arm 1 reaches along a swing_path() and from
-  //! which the torso can rise for the push (shift()): its x (NaN: none) and the swing.
+  //! which the torso can rise for the push (shift()), straight up (slant 0) or slanted forward by
+  //! `slant` (lift_clear()): its x (NaN: none) and the swing.
   [[nodiscard]] double wheel_landing(const State& st, Swing& swing,
-                                     double below = std::numeric_limits<double>::infinity(),
-                                     bool lag_safe = false) const {
+                                     double below = std::numeric_limits<double>::infinity(), bool lag_safe = false,
+                                     double slant = 0.0) const {
     const double xt = st.pose.x, r = model_.body.arm1.wheel_radius;
     for (double x = std::min(xt + 0.60, below); x > st.wheel_contact.x() + 0.02; x -= 0.002) {
       if (!f_.rests_flat(x, r, kWheelMargin)) continue;
@@ -233,8 +257,13 @@ class BlockCrawl {
       State raised = st;
       raised.wheel_contact = land;
       raised = settled(raised);  // as repitch() will set it
-      raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
-      if (!reachable(raised)) continue;
+      if (slant > 0.0) {
+        const double lifted = raised_height(raised.pose.x, raised.pose.x + slant + 0.04, -raised.pose.pitch);
+        if (!lift_clear(raised, slant, lifted)) continue;
+      } else {
+        raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
+        if (!reachable(raised)) continue;
+      }
       swing = swing_path(st, 1, land);
       if (!std::isnan(swing.lift)) return x;
     }
@@ -250,15 +279,15 @@ class BlockCrawl {
     Swing swing;
   };
   [[nodiscard]] WheelPlan wheel_plan(const State& st, double below = std::numeric_limits<double>::infinity(),
-                                     bool lag_safe = false) const {
+                                     bool lag_safe = false, double slant = 0.0) const {
     WheelPlan w;
-    w.x = wheel_landing(st, w.swing, below, lag_safe);
+    w.x = wheel_landing(st, w.swing, below, lag_safe, slant);
     if (!std::isnan(w.x)) return w;
     for (double pitch : {0.06, 0.1, 0.15, -0.04, -0.07, -0.1}) {
       const State sp = pitch > 0.0 ? carried_up(st, pitch) : pitched(st, -st.pose.pitch + pitch);
       if (!reachable(sp)) continue;
       w.pitch = pitch;
-      w.x = wheel_landing(sp, w.swing, below, lag_safe);
+      w.x = wheel_landing(sp, w.swing, below, lag_safe, slant);
       if (!std::isnan(w.x)) return w;
     }
     w.x = std::numeric_limits<double>::quiet_NaN();
@@ -267,13 +296,14 @@ class BlockCrawl {
   //! Up to kOptions wheel plans, the farthest first, at least kOptionStep apart, whose landing is flat
   //! also kLag behind it (the open loop's torso lags its plan by 1-2.5 cm, measured, and the wheel is
   //! placed from the torso: planned within the margin of a block's rear edge, it landed on the edge and
-  //! rolled off it, at mass x1.1), then up to kOptions more without that.
-  [[nodiscard]] std::vector<WheelPlan> wheel_options() const {
+  //! rolled off it, at mass x1.1), then up to kOptions more without that. `slanted`: the same for
+  //! landings from which the torso rises for the push only along a slanted lift (kSlant).
+  [[nodiscard]] std::vector<WheelPlan> wheel_options(bool slanted = false) const {
     std::vector<WheelPlan> out;
     for (const bool lag_safe : {true, false}) {
       double below = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kOptions; ++i) {
-        const WheelPlan w = wheel_plan(p_.state(), below, lag_safe);
+        const WheelPlan w = wheel_plan(p_.state(), below, lag_safe, slanted ? kSlant : 0.0);
         if (std::isnan(w.x)) break;
         const bool seen = std::any_of(out.begin(), out.end(), [&w](const WheelPlan& o) { return o.x == w.x; });
         if (!seen) out.push_back(w);
@@ -303,20 +333,23 @@ class BlockCrawl {
   //! (the passive wheels kClearance over the tops on their way), moved forward, its pitch kept, and set
   //! down, the passive wheels resting flat, the arms reaching every point of the way, and from which the
   //! next cycle's wheel swing is possible (after repitch(); with the torso pitched first only if
-  //! `pitched_wheel`); NaN: none.
-  [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel) const {
+  //! `pitched_wheel`); NaN: none. With `slant` > 0 the lift goes slanted forward by it (lift_clear());
+  //! with `slant_next` the next wheel swing may be one after which the push needs a slanted lift.
+  [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel, double slant = 0.0,
+                                    bool slant_next = false) const {
     const State st = p_.state();
     Swing direct;
-    const double xt = p_.torso_x(), pitch = -st.pose.pitch;
+    const double xt = p_.torso_x(), pitch = -st.pose.pitch, x0 = xt + slant;
     const robot::PassiveWheels& pw = masses_.passive;
     const Eigen::Vector3d ax = axle(pitch);
-    for (double x = std::min({xt + kMaxPush, target + 0.05, below}); x > xt + 0.01; x -= 0.002) {
+    for (double x = std::min({xt + kMaxPush, target + 0.05, below}); x > x0 + 0.01; x -= 0.002) {
       if (!f_.rests_flat(x + ax.x(), pw.radius, kPassiveMargin)) continue;
       const double lifted = raised_height(xt, x, pitch);
+      if (slant > 0.0 && !lift_clear(st, slant, lifted)) continue;
       bool all = true;
       for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
         State s = st;
-        s.pose.x = xt + w * (x - xt);
+        s.pose.x = x0 + w * (x - x0);
         s.pose.height = lifted;
         all = all && reachable(s);
       }
@@ -324,33 +357,65 @@ class BlockCrawl {
       s.pose.x = x;
       s.pose.height = rest(x, pitch);
       if (!all || !reachable(s)) continue;
-      if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct)))
+      if (slant_next) {
+        const State n = settled(s);
+        if (std::isnan(wheel_plan(n).x) &&
+            std::isnan(wheel_plan(n, std::numeric_limits<double>::infinity(), false, kSlant).x))
+          continue;
+      } else if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct))) {
         continue;
+      }
       return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
   }
+  //! The push's lift from `st` (resting) to `lifted`, slanted forward by `slant`: the arms reach it
+  //! (at 5 points) and the passive wheels, leaving their top along a straight line, stay above the
+  //! blocks by at least 0.8 kClearance x the fraction of the lift done (they leave their rest no
+  //! flatter than the lift's own line, so no edge ahead is touched on the way).
+  [[nodiscard]] bool lift_clear(const State& st, double slant, double lifted) const {
+    const robot::PassiveWheels& pw = masses_.passive;
+    const Eigen::Vector3d ax = axle(-st.pose.pitch);
+    for (double w : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+      State s = st;
+      s.pose.x = st.pose.x + w * slant;
+      s.pose.height = st.pose.height + w * (lifted - st.pose.height);
+      const double zc = s.pose.height + ax.z(), xc = s.pose.x + ax.x();
+      if (zc < f_.sphere_centre_z(xc, pw.radius) + 0.8 * w * kClearance || !reachable(s)) return false;
+    }
+    return true;
+  }
+  //! A push (apply_shift()): to torso x, its lift slanted forward by `slant` (0: straight up).
+  struct Shift {
+    double x = std::numeric_limits<double>::quiet_NaN(), slant = 0.0;
+  };
   //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart, from which the next
-  //! wheel swing needs no pitching, then up to kOptions from which it does.
-  [[nodiscard]] std::vector<double> shift_options(double target) const {
-    std::vector<double> out;
-    for (const bool pitched_wheel : {false, true}) {
+  //! wheel swing needs no pitching, then up to kOptions from which it does. `slanted`: up to kOptions
+  //! with the straight lift, then kOptions with the slanted one, the next wheel swing allowed to need a
+  //! slanted lift.
+  [[nodiscard]] std::vector<Shift> shift_options(double target, bool slanted = false) const {
+    std::vector<Shift> out;
+    for (const int pass : {0, 1}) {
+      const bool pitched_wheel = pass == 1;
+      const double slant = slanted && pass == 1 ? kSlant : 0.0;
       double below = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kOptions; ++i) {
-        const double x = shift_target(target, below, pitched_wheel);
+        const double x = shift_target(target, below, pitched_wheel || slanted, slant, slanted);
         if (std::isnan(x)) break;
-        if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+        const bool seen =
+            std::any_of(out.begin(), out.end(), [x, slant](const Shift& o) { return o.x == x && o.slant == slant; });
+        if (!seen) out.push_back(Shift{x, slant});
         below = x - kOptionStep;
       }
     }
     return out;
   }
   //! The shift to torso x (shift_target()), then repitch().
-  void apply_shift(double x) {
+  void apply_shift(double x, double slant = 0.0) {
     const State st = p_.state();
     const double xt = p_.torso_x(), pitch = -st.pose.pitch;
     const double lifted = raised_height(xt, x, pitch);
-    p_.shift_torso(xt, lifted, kLift);
+    p_.shift_torso(xt + slant, lifted, kLift);
     p_.shift_torso(x, lifted, kPush);
     p_.shift_torso(x, rest(x, pitch), kLift);
     repitch();
@@ -384,6 +449,7 @@ class BlockCrawl {
   static constexpr double kRepitch = 0.5;         ///< s
   static constexpr int kOptions = 3;              ///< wheel landings and shifts tried per cycle
   static constexpr double kOptionStep = 0.02;     ///< m, between two options
+  static constexpr double kSlant = 0.03;          ///< m, a slanted lift's way forward (lift_clear())
 
  private:
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
