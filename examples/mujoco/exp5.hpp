@@ -15,16 +15,36 @@
 //!      first block from the floor, down from the last), the torso pitches about the passive wheels'
 //!      axle first (nose-up with the wheel carried, nose-down with the wheel on its top);
 //!   3. the feet step back to x_B 0-0.09 m (behind the centre of mass);
-//!   4. Arms 1-3 lift the torso until the passive wheels clear the tops on their way by 1.5 cm, Arms 2
-//!      and 3 push it forward over the fixed feet and wheel (the support the wheel and the feet, the
-//!      centre of mass ahead of the feet' line) and set the passive wheels down on a flat spot.
+//!   4. Arms 1-3 lift the torso until the passive wheels clear the tops on their way by 1.5 cm (straight
+//!      up, or slanted forward by kSlant: below), Arms 2 and 3 push it forward over the fixed feet and
+//!      wheel (the support the wheel and the feet, the centre of mass ahead of the feet' line) and set
+//!      the passive wheels down on a flat spot.
 //! After 2 and 4 the torso pitches about the axle to the terrain's line between the passive wheels'
 //! contact and the wheel's (settled()), so Arm 1 stays near its nominal posture on any block.
 //! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
 //! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
 //! way), at the commanded points and at the feet raised by their radius as the runner commands them,
 //! along the whole path, so no choice asks for an unreachable keyframe. The choices (the wheel's landing
-//! and the push's length) are searched depth first, the farthest first (cross()). Static stability over
+//! and the push's length) are searched depth first, the farthest first (cross()).
+//!
+//! ## The slanted lift (the step off the last block)
+//! From the last block the wheel must go down to the floor, at least sqrt(2 r H - H^2) + kWheelMargin
+//! past the field's edge (r = 6 cm: 4.1-6.8 cm for a last block of 1-6 cm), up to 0.5 m ahead of the
+//! torso: Arm 1 is then near its full stretch, and a push lifted straight up by 1.5-3.5 cm (the clearance
+//! plus the next top's step) takes the wheel out of its reach. Before the step the wheel on the last
+//! block keeps Arm 1 folded to near theta12's limit, so the torso x that allows both the fold and the
+//! reach is a window of a few cm, and where a block's edge leaves the passive wheels no flat spot in it
+//! no straight push leads on (seed 14 at 42 mm: the torso had to be at 0.86-0.90 m, the passive wheels'
+//! spots end at 0.853 m on the second block and start at 0.901 m on the third). A lift that moves the
+//! torso kSlant forward as it rises keeps the reach (at the stretch the arm's line falls about 1:2, so
+//! each cm up needs about 0.5 cm forward). The passive wheels leave their top along the slant's straight
+//! line and must stay 0.8 kClearance x the fraction of it done above the blocks, checked at 5 points
+//! (lift_clear()): between two points (6 mm along x at most) the corner arc of a step dh <= 2 cm within
+//! the field (curvature at most r^2 / (r - dh)^3, r = 5 cm) bulges about 0.4 mm over the line, less
+//! than the 2.4 mm the margin grows per point, and the line starts at least kPassiveMargin before the
+//! arc (a seeded test checks accepted lifts against brute force over the profile, the first step too). These
+//! options are tried at a cycle only after every straight one there has led nowhere (cross()). Static
+//! stability over
 //! the recorded support is checked at every 0.5 ms sample of the finished scenario
 //! (BasicTerrainPlanner::check_stability); build_exp5 refuses a plan that breaks it (exit 1).
 #pragma once
@@ -32,7 +52,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -283,7 +305,14 @@ class BlockCrawl {
     WheelPlan w;
     w.x = wheel_landing(st, w.swing, below, lag_safe, slant);
     if (!std::isnan(w.x)) return w;
-    for (double pitch : {0.06, 0.1, 0.15, -0.04, -0.07, -0.1}) {
+    // With a slanted lift the nose-down pitches are tried every 0.01 rad: off the last block the wheel
+    // on its top binds Arm 1's fold (nose-down folds it) and the floor ahead its reach (nose-down brings
+    // it closer), 0.01 rad moving Arm 1's mount about 3.5 mm, and the pitch that allows both is narrow.
+    static constexpr double kPlain[] = {0.06, 0.1, 0.15, -0.04, -0.07, -0.1};
+    static constexpr double kFine[] = {0.06, 0.1, 0.15, -0.02, -0.03, -0.04, -0.05, -0.06, -0.07, -0.08, -0.09, -0.1};
+    const bool fine = slant > 0.0;
+    for (std::size_t i = 0; i < (fine ? std::size(kFine) : std::size(kPlain)); ++i) {
+      const double pitch = fine ? kFine[i] : kPlain[i];
       const State sp = pitch > 0.0 ? carried_up(st, pitch) : pitched(st, -st.pose.pitch + pitch);
       if (!reachable(sp)) continue;
       w.pitch = pitch;
@@ -334,9 +363,10 @@ class BlockCrawl {
   //! down, the passive wheels resting flat, the arms reaching every point of the way, and from which the
   //! next cycle's wheel swing is possible (after repitch(); with the torso pitched first only if
   //! `pitched_wheel`); NaN: none. With `slant` > 0 the lift goes slanted forward by it (lift_clear());
-  //! with `slant_next` the next wheel swing may be one after which the push needs a slanted lift.
+  //! `lookahead` false: the next wheel swing is not checked (the search finds out: checking it with
+  //! every slanted option costs two wheel_plan() scans per candidate).
   [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel, double slant = 0.0,
-                                    bool slant_next = false) const {
+                                    bool lookahead = true) const {
     const State st = p_.state();
     Swing direct;
     const double xt = p_.torso_x(), pitch = -st.pose.pitch, x0 = xt + slant;
@@ -357,14 +387,9 @@ class BlockCrawl {
       s.pose.x = x;
       s.pose.height = rest(x, pitch);
       if (!all || !reachable(s)) continue;
-      if (slant_next) {
-        const State n = settled(s);
-        if (std::isnan(wheel_plan(n).x) &&
-            std::isnan(wheel_plan(n, std::numeric_limits<double>::infinity(), false, kSlant).x))
-          continue;
-      } else if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct))) {
+      if (lookahead &&
+          (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct))))
         continue;
-      }
       return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
@@ -391,8 +416,7 @@ class BlockCrawl {
   };
   //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart, from which the next
   //! wheel swing needs no pitching, then up to kOptions from which it does. `slanted`: up to kOptions
-  //! with the straight lift, then kOptions with the slanted one, the next wheel swing allowed to need a
-  //! slanted lift.
+  //! with the straight lift, then kOptions with the slanted one, the next wheel swing not checked.
   [[nodiscard]] std::vector<Shift> shift_options(double target, bool slanted = false) const {
     std::vector<Shift> out;
     for (const int pass : {0, 1}) {
@@ -400,7 +424,7 @@ class BlockCrawl {
       const double slant = slanted && pass == 1 ? kSlant : 0.0;
       double below = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kOptions; ++i) {
-        const double x = shift_target(target, below, pitched_wheel || slanted, slant, slanted);
+        const double x = shift_target(target, below, pitched_wheel, slant, !slanted);
         if (std::isnan(x)) break;
         const bool seen =
             std::any_of(out.begin(), out.end(), [x, slant](const Shift& o) { return o.x == x && o.slant == slant; });

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "mujoco/blocks.hpp"
@@ -161,15 +163,66 @@ TEST(BlockLayout, ContactSlopeIsTheCentreLocusSlope) {
   EXPECT_GT(on_edges, 20);  // the edges were reached, not only the flat tops
 }
 
+// The push's slanted lift (BlockCrawl::lift_clear()): wherever it is accepted, the passive wheels (a
+// sphere of 5 cm) keep clear of the blocks along the whole straight path, checked every 1/400 of it
+// against brute force over the profile's surface; lifts too flat for the edge ahead are met and refused.
+TEST(BlockLayout, SlantedLiftKeepsThePassiveWheelsClear) {
+  using arms::mujoco::detail::BlockCrawl;
+  std::mt19937_64 pick(arms::test::kSeed + 504);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const arms::motion::Stance stance;
+  int accepted = 0, refused_penetrating = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const Blocks f = make_blocks(pick(), 0.02 + 0.04 * u(pick), 0.48);
+    const std::vector<Eigen::Vector2d> pts = surface(f);
+    BlockCrawl crawl(f, stance);
+    const BlockCrawl::State home = crawl.planner().state();
+    const double ax = -0.15, az = -0.20, r = 0.05;  // the passive wheels' axle, torso frame (level)
+    for (int k = 0; k < 60; ++k) {
+      // A level torso resting with its passive wheels on a top, the wheel and the feet where they stand
+      // at home relative to it (Arm 1 and the legs near their nominal postures, so the reach rarely binds).
+      BlockCrawl::State st = home;
+      st.pose.x = f.x_start() - ax - 0.1 + (f.x_end() - f.x_start() + 0.08) * u(pick);
+      st.pose.height = crawl.rest(st.pose.x, 0.0);
+      const double dx = st.pose.x - home.pose.x, dz = st.pose.height - home.pose.height;
+      for (Eigen::Vector3d* c : {&st.wheel_contact, &st.foot2, &st.foot3}) c->x() += dx, c->z() += dz;
+      const double slant = 0.01 + 0.04 * u(pick), lifted = st.pose.height + 0.002 + 0.03 * u(pick);
+      bool clear = true;  // brute force: the sphere's centre never below the surface's centre height
+      for (int i = 1; i <= 400; ++i) {
+        const double w = i / 400.0;
+        const double x = st.pose.x + w * slant + ax, z = st.pose.height + w * (lifted - st.pose.height) + az;
+        clear = clear && z >= brute_centre_z(pts, x, r) - 1e-6;
+      }
+      if (crawl.lift_clear(st, slant, lifted)) {
+        ++accepted;
+        EXPECT_TRUE(clear) << "x " << st.pose.x << " slant " << slant << " lift " << lifted - st.pose.height;
+      } else if (!clear) {
+        ++refused_penetrating;
+      }
+    }
+  }
+  EXPECT_GT(accepted, 20);
+  EXPECT_GT(refused_penetrating, 5);  // the lifts that would hit an edge were among the tries
+}
+
 TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
   // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
-  // margin is checked at every 0.5 ms sample), and the torso ends past the far edge.
+  // margin is checked at every 0.5 ms sample), and the torso ends past the far edge. The first fields
+  // are layouts the search once found no way across (the wheel could not step off the last block while
+  // the torso was lifted straight up for the push: found by the slanted lift).
+  const std::vector<std::pair<std::int64_t, double>> fixed = {{14, 42.0}, {14, 60.0}, {19, 55.0},
+                                                              {19, 60.0}, {20, 50.0}, {31, 45.0}};
   std::mt19937_64 pick(arms::test::kSeed + 503);
-  for (int trial = 0; trial < 4; ++trial) {
+  for (std::size_t trial = 0; trial < fixed.size() + 3; ++trial) {
     arms::mujoco::RunOptions o;
     o.experiment = "exp5";
-    o.block_seed = static_cast<std::int64_t>(pick() >> 1);
-    o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
+    if (trial < fixed.size()) {
+      o.block_seed = fixed[trial].first;
+      o.block_height_mm = fixed[trial].second;
+    } else {
+      o.block_seed = static_cast<std::int64_t>(pick() >> 1);
+      o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
+    }
     arms::mujoco::Experiment e;
     std::string error;
     ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error))
