@@ -37,7 +37,8 @@
 //! no straight push leads on (seed 14 at 42 mm: the torso had to be at 0.86-0.90 m, the passive wheels'
 //! spots end at 0.853 m on the second block and start at 0.901 m on the third). A lift that moves the
 //! torso kSlant forward as it rises keeps the reach (at the stretch the arm's line falls about 1:2, so
-//! each cm up needs about 0.5 cm forward). The passive wheels leave their top along the slant's straight
+//! each cm up needs about 0.5 cm forward), and with it the wheel plans try the nose-down pitches every
+//! 0.01 rad (wheel_plan()). The passive wheels leave their top along the slant's straight
 //! line and must stay 0.8 kClearance x the fraction of it done above the blocks, checked at 5 points
 //! (lift_clear()): between two points (6 mm along x at most) the corner arc of a step dh <= 2 cm within
 //! the field (curvature at most r^2 / (r - dh)^3, r = 5 cm) bulges about 0.4 mm over the line, less
@@ -77,6 +78,7 @@ class BlockCrawl {
   //! A swing's straight lift and the height of its top (swing_path()); lift NaN: none.
   struct Swing {
     double lift = std::numeric_limits<double>::quiet_NaN(), top = 0.0;
+    double lift_dx = 0.0;  ///< m, the lift's way forward (swing_path()'s `forward`)
   };
 
   BlockCrawl(const Blocks& field, const motion::Stance& stance)
@@ -286,7 +288,7 @@ class BlockCrawl {
         raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
         if (!reachable(raised)) continue;
       }
-      swing = swing_path(st, 1, land);
+      swing = swing_path(st, 1, land, slant > 0.0);
       if (!std::isnan(swing.lift)) return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
@@ -484,7 +486,20 @@ class BlockCrawl {
   [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
     return swing_path(p_.state(), which, land);
   }
-  [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land) const {
+  //! `forward` (the wheel's swings with a slanted push): where no straight lift is found, lifts slanted
+  //! forward by 1 or 2 cm are tried (the wheel near the last block's edge with Arm 1 folded near
+  //! theta12's limit: lifting straight up folds it further, forward unfolds it), the sphere kept off the
+  //! blocks along the lift too.
+  [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land, bool forward = false) const {
+    for (const double dx : {0.0, 0.01, 0.02}) {
+      if (dx > 0.0 && !forward) break;
+      const Swing w = lifted_swing(st, which, land, dx);
+      if (!std::isnan(w.lift)) return w;
+    }
+    return {};
+  }
+  //! swing_path() with its lift slanted forward by dx.
+  [[nodiscard]] Swing lifted_swing(const State& st, int which, const Eigen::Vector3d& land, double dx) const {
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const double r = which == 1 ? model_.body.arm1.wheel_radius : Planner::kFootRadius;
     State s = st;
@@ -492,7 +507,13 @@ class BlockCrawl {
     p = land;
     if (!reachable(s)) return {};
     for (double l = kSwingLift; l < 0.08; l += 0.005) {
-      const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, l);
+      const Eigen::Vector3d lift = a + Eigen::Vector3d(dx, 0.0, l);
+      bool off = true;  // the slanted lift itself clear of the blocks (rising from a rest)
+      for (double w = 0.1; w <= 1.0 + 1e-9 && dx > 0.0; w += 0.1) {
+        const Eigen::Vector3d c = a + w * (lift - a);
+        off = off && c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.5 * w * kSwingLift;
+      }
+      if (!off) continue;
       p = lift;
       if (!reachable(s)) return {};  // higher lifts reach no better
       for (double top = std::max(land.z(), lift.z()) + 0.005; top < land.z() + 0.12; top += 0.005) {
@@ -507,7 +528,7 @@ class BlockCrawl {
           p = lift + w * (over - lift);
           reach = reach && reachable(s);
         }
-        if (reach) return {l, top};
+        if (reach) return {l, top, dx};
       }
     }
     return {};
@@ -516,7 +537,7 @@ class BlockCrawl {
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
     const State& st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
-    const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, w.lift), over(land.x(), land.y(), w.top);
+    const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
     if (which == 1) {
       p_.wheel_to(lift, 0.2 * duration);
       p_.wheel_to(over, 0.5 * duration);

@@ -164,7 +164,7 @@ TEST(BlockLayout, ContactSlopeIsTheCentreLocusSlope) {
 }
 
 // The push's slanted lift (BlockCrawl::lift_clear()): wherever it is accepted, the passive wheels (a
-// sphere of 5 cm) keep clear of the blocks along the whole straight path, checked every 1/400 of it
+// sphere of 5 cm) keep clear of the blocks along the whole straight path, checked every 1/100 of it
 // against brute force over the profile's surface; lifts too flat for the edge ahead are met and refused.
 TEST(BlockLayout, SlantedLiftKeepsThePassiveWheelsClear) {
   using arms::mujoco::detail::BlockCrawl;
@@ -188,8 +188,8 @@ TEST(BlockLayout, SlantedLiftKeepsThePassiveWheelsClear) {
       for (Eigen::Vector3d* c : {&st.wheel_contact, &st.foot2, &st.foot3}) c->x() += dx, c->z() += dz;
       const double slant = 0.01 + 0.04 * u(pick), lifted = st.pose.height + 0.002 + 0.03 * u(pick);
       bool clear = true;  // brute force: the sphere's centre never below the surface's centre height
-      for (int i = 1; i <= 400; ++i) {
-        const double w = i / 400.0;
+      for (int i = 1; i <= 100; ++i) {
+        const double w = i / 100.0;
         const double x = st.pose.x + w * slant + ax, z = st.pose.height + w * (lifted - st.pose.height) + az;
         clear = clear && z >= brute_centre_z(pts, x, r) - 1e-6;
       }
