@@ -51,6 +51,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -289,9 +290,47 @@ class BlockCrawl {
         if (!reachable(raised)) continue;
       }
       swing = swing_path(st, 1, land, slant > 0.0);
-      if (!std::isnan(swing.lift)) return x;
+      if (std::isnan(swing.lift)) continue;
+      // With a slanted push (the wheel reaching far down off the last block), the swing's keyframes are
+      // also checked for static stability over the feet and the passive wheels, the support then: the
+      // wheel held far ahead moves the centre of mass towards the feet' line.
+      if (slant > 0.0) {
+        const Eigen::Vector3d lift = st.wheel_contact + Eigen::Vector3d(swing.lift_dx, 0.0, swing.lift);
+        const Eigen::Vector3d over(land.x(), land.y(), swing.top);
+        bool stable = true;
+        for (const Eigen::Vector3d& q : {lift, Eigen::Vector3d(0.5 * (lift + over)), over, land}) {
+          State k = st;
+          k.wheel_contact = q;
+          stable = stable && swing_margin(k) >= motion::kRequiredStabilityMargin;
+        }
+        if (!stable) continue;
+      }
+      return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
+  }
+  //! The static stability margin (m) of `st` over the feet and the passive wheels (the support while
+  //! the wheel swings), as BasicTerrainPlanner::check_stability() computes it at a sample.
+  [[nodiscard]] double swing_margin(const State& st) const {
+    kinematics::GroundContacts<double> c;
+    c.wheel = st.wheel_contact;
+    c.wheel_heading = st.wheel_heading;
+    c.foot2 = st.foot2;
+    c.foot3 = st.foot3;
+    const auto r = body_.torso_ik(st.pose, c, motion::nominal_joints());
+    Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = r.q;
+    q.segment<2>(9) = st.q4;
+    const robot::CentreOfMass com = robot::centre_of_mass(model_.body, masses_, q, Eigen::Vector3d::Zero(), 0.0);
+    const robot::PassiveWheels& pw = masses_.passive;
+    const auto ground = [&st](const Eigen::Vector3d& b) {
+      return motion::KeyframeBuilder::to_ground(st.pose, b).head<2>().eval();
+    };
+    std::array<Eigen::Vector2d, 8> pts;
+    pts[0] = st.foot2.head<2>();
+    pts[1] = st.foot3.head<2>();
+    pts[2] = ground(Eigen::Vector3d(pw.axle_x, pw.half_track, pw.axle_z - pw.radius));
+    pts[3] = ground(Eigen::Vector3d(pw.axle_x, -pw.half_track, pw.axle_z - pw.radius));
+    return motion::support_margin(pts, 4, ground(com.position));
   }
   //! How the wheel goes forward from a state: pitched nose-up by `pitch` > 0 about the axle first, the
   //! wheel carried up with the torso (Arm 1 alone cannot lift it onto a block of about 6 cm from the
