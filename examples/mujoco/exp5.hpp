@@ -37,8 +37,9 @@
 //! no straight push leads on (seed 14 at 42 mm: the torso had to be at 0.86-0.90 m, the passive wheels'
 //! spots end at 0.853 m on the second block and start at 0.901 m on the third). A lift that moves the
 //! torso kSlant forward as it rises keeps the reach (at the stretch the arm's line falls about 1:2, so
-//! each cm up needs about 0.5 cm forward), and with it the wheel plans try the nose-down pitches every
-//! 0.01 rad (wheel_plan()). The passive wheels leave their top along the slant's straight
+//! each cm up needs about 0.5 cm forward); with it the wheel plans try the nose-down pitches every
+//! 0.01 rad (wheel_plan()), the wheel's swing may lift forward (swing_path()) and its keyframes are
+//! checked for the stability margin (swing_margin()). The passive wheels leave their top along the slant's straight
 //! line and must stay 0.8 kClearance x the fraction of it done above the blocks, checked at 5 points
 //! (lift_clear()): between two points (6 mm along x at most) the corner arc of a step dh <= 2 cm within
 //! the field (curvature at most r^2 / (r - dh)^3, r = 5 cm) bulges about 0.4 mm over the line, less

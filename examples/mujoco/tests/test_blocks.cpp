@@ -208,12 +208,14 @@ TEST(BlockLayout, SlantedLiftKeepsThePassiveWheelsClear) {
 TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
   // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
   // margin is checked at every 0.5 ms sample), and the torso ends past the far edge. The first fields
-  // are layouts the search once found no way across (the wheel could not step off the last block while
-  // the torso was lifted straight up for the push: found by the slanted lift).
-  const std::vector<std::pair<std::int64_t, double>> fixed = {{14, 42.0}, {14, 60.0}, {19, 55.0},
-                                                              {19, 60.0}, {20, 50.0}, {31, 45.0}};
+  // are layouts on which the search once found no way across (the wheel could not step off the last
+  // block with the push lifted straight up, or lift off its edge straight up; seed 75 planned a swing
+  // 2.8 cm from the support's edge): every one of those measured, one height per seed where the layout
+  // repeats (a seed's heights differ by a constant within the field), 14 and 19 at both ends.
+  const std::vector<std::pair<std::int64_t, double>> fixed = {
+      {14, 42.0}, {14, 50.0}, {14, 60.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {75, 50.0}, {131, 55.0}};
   std::mt19937_64 pick(arms::test::kSeed + 503);
-  for (std::size_t trial = 0; trial < fixed.size() + 3; ++trial) {
+  for (std::size_t trial = 0; trial < fixed.size() + 2; ++trial) {
     arms::mujoco::RunOptions o;
     o.experiment = "exp5";
     if (trial < fixed.size()) {
