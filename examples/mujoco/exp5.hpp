@@ -45,7 +45,9 @@
 //! the field (curvature at most r^2 / (r - dh)^3, r = 5 cm) bulges about 0.4 mm over the line, less
 //! than the 2.4 mm the margin grows per point, and the line starts at least kPassiveMargin before the
 //! arc (a seeded test checks accepted lifts against brute force over the profile, the first step too). These
-//! options are tried at a cycle only after every straight one there has led nowhere (cross()). Static
+//! options are used only where the straight ones alone find no way (build_exp5 searches with those for
+//! both ends first, so a plan found so is unchanged), and then at each cycle only after every straight
+//! one there has led nowhere (cross()). Static
 //! stability over
 //! the recorded support is checked at every 0.5 ms sample of the finished scenario
 //! (BasicTerrainPlanner::check_stability); build_exp5 refuses a plan that breaks it (exit 1).
@@ -121,6 +123,7 @@ class BlockCrawl {
     int budget = 400;
     double farthest = -1.0;
     std::string why;
+    bool slanted = false;  ///< the slanted-lift options too (file comment), after the straight ones
   };
   //! Crawls until the torso is at x >= target (file comment): a depth-first search over the cycles, the
   //! farthest wheel landing and shift first (greedy), backtracking to the nearer options (kOptions
@@ -148,12 +151,12 @@ class BlockCrawl {
       return false;
     };
     if (!a.feet_to(0.19, 0.25, 0.21)) return stop(a.message());
-    // The plain options first; the ones that need a slanted lift (kSlant) only when none of them leads
-    // across, each generated only then (they cost a second IK scan).
+    // The plain options first; with search.slanted the ones that need a slanted lift (kSlant) only when
+    // none of them leads across, each generated only then (they cost a second IK scan).
     std::vector<WheelPlan> wheels = a.wheel_options(false);
     for (std::size_t i = 0, plain = wheels.size(); i <= wheels.size(); ++i) {
       if (i == wheels.size()) {
-        if (i != plain) break;
+        if (i != plain || !search.slanted) break;
         for (const WheelPlan& w : a.wheel_options(true)) {
           const bool seen = std::any_of(wheels.begin(), wheels.end(),
                                         [&w](const WheelPlan& o) { return o.x == w.x && o.pitch == w.pitch; });
@@ -171,8 +174,8 @@ class BlockCrawl {
       std::vector<Shift> shifts = b.shift_options(target, false);
       for (std::size_t k = 0, plain_shifts = shifts.size(); k <= shifts.size(); ++k) {
         if (k == shifts.size()) {
-          if (k != plain_shifts) break;
-          for (const Shift& x : b.shift_options(target, true)) {
+          for (const Shift& x :
+               k == plain_shifts && search.slanted ? b.shift_options(target, true) : std::vector<Shift>{}) {
             const bool seen = std::any_of(shifts.begin(), shifts.end(),
                                           [&x](const Shift& o) { return o.x == x.x && o.slant == x.slant; });
             if (!seen) shifts.push_back(x);
@@ -623,11 +626,14 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   // Past the far edge with the passive wheels too, down on the floor behind it; where no way to that is
   // found, the torso 5 cm past the edge, the passive wheels still on the last block.
   detail::BlockCrawl crawl(field, stance);
-  detail::BlockCrawl::Search search;
-  if (!detail::BlockCrawl::cross(crawl, field.x_end() + 0.15 + 0.06, search)) {
+  // The straight options alone first, for both ends (a plan found so stays as it is), then with the
+  // slanted lift's options (exp5.hpp's file comment), each search at most 400 cycles.
+  bool found = false;
+  for (int pass = 0; pass < 4 && !found; ++pass) {
     crawl = detail::BlockCrawl(field, stance);
-    search = detail::BlockCrawl::Search{};
-    detail::BlockCrawl::cross(crawl, field.x_end() + 0.05, search);
+    detail::BlockCrawl::Search search;
+    search.slanted = pass >= 2;
+    found = detail::BlockCrawl::cross(crawl, field.x_end() + (pass % 2 == 0 ? 0.15 + 0.06 : 0.05), search);
   }
   auto& p = crawl.planner();
   if (!crawl.ok()) {
