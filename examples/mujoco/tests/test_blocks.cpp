@@ -207,30 +207,53 @@ TEST(BlockLayout, SlantedLiftKeepsThePassiveWheelsClear) {
 
 TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
   // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
-  // margin is checked at every 0.5 ms sample), and the torso ends past the far edge. The first fields
-  // are layouts on which the search once found no way across (the wheel could not step off the last
-  // block with the push lifted straight up, or lift off its edge straight up; seed 75 planned a swing
-  // 2.8 cm from the support's edge): every one of those measured, one height per seed where the layout
-  // repeats (a seed's heights differ by a constant within the field), 14 and 19 at both ends.
-  const std::vector<std::pair<std::int64_t, double>> fixed = {
-      {14, 42.0}, {14, 50.0}, {14, 60.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {75, 50.0}, {131, 55.0}};
+  // margin is checked at every 0.5 ms sample), and the torso ends past the far edge.
   std::mt19937_64 pick(arms::test::kSeed + 503);
-  for (std::size_t trial = 0; trial < fixed.size() + 2; ++trial) {
+  for (int trial = 0; trial < 3; ++trial) {
     arms::mujoco::RunOptions o;
     o.experiment = "exp5";
-    if (trial < fixed.size()) {
-      o.block_seed = fixed[trial].first;
-      o.block_height_mm = fixed[trial].second;
-    } else {
-      o.block_seed = static_cast<std::int64_t>(pick() >> 1);
-      o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
-    }
+    o.block_seed = static_cast<std::int64_t>(pick() >> 1);
+    o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
     arms::mujoco::Experiment e;
     std::string error;
     ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error))
         << "seed " << o.block_seed << " H " << o.block_height_mm << ": " << error;
     ASSERT_FALSE(e.planned.empty());
     EXPECT_GT(e.planned.back().x, e.reach_x);
+  }
+}
+
+TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
+  // The layouts on which the straight search finds no way across (the wheel cannot step off the last
+  // block with the push lifted straight up, or lift off its edge straight up; seed 75's way had a swing
+  // 2.8 cm from the support's edge): every one measured, one height per seed where the layout repeats
+  // (a seed's heights differ by a constant within the field), 14 and 19 at both ends. The search with
+  // the slanted lift's options (build_exp5's last passes; its straight passes, the search before them,
+  // exhaust their 400 cycles here first, 5-7 s) finds a way, statically stable with the 3 cm margin at
+  // every 0.5 ms sample, to the floor past the field or to 5 cm past its edge.
+  using arms::mujoco::detail::BlockCrawl;
+  const std::vector<std::pair<std::uint64_t, double>> fixed = {
+      {14, 42.0}, {14, 50.0}, {14, 60.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {75, 50.0}, {131, 55.0}};
+  const arms::motion::Stance stance;
+  for (const auto& [seed, h] : fixed) {
+    const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
+    bool found = false;
+    BlockCrawl crawl(field, stance);
+    for (const double end : {0.21, 0.05}) {
+      if (found) break;
+      crawl = BlockCrawl(field, stance);
+      BlockCrawl::Search search;
+      search.slanted = true;
+      found = BlockCrawl::cross(crawl, field.x_end() + end, search);
+    }
+    ASSERT_TRUE(found) << "seed " << seed << " H " << h << ": " << crawl.message();
+    arms::mujoco::Experiment e;
+    std::string error;
+    double margin = 0.0;
+    ASSERT_TRUE(arms::mujoco::finish_terrain_plan(crawl.planner(), "exp5", stance, field.mjcf(1.0), e, margin, error))
+        << "seed " << seed << " H " << h << ": " << error;
+    EXPECT_GE(margin, arms::motion::kRequiredStabilityMargin);
+    EXPECT_GT(e.planned.back().x, field.x_end() + 0.02);
   }
 }
 
