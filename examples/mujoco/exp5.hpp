@@ -15,16 +15,40 @@
 //!      first block from the floor, down from the last), the torso pitches about the passive wheels'
 //!      axle first (nose-up with the wheel carried, nose-down with the wheel on its top);
 //!   3. the feet step back to x_B 0-0.09 m (behind the centre of mass);
-//!   4. Arms 1-3 lift the torso until the passive wheels clear the tops on their way by 1.5 cm, Arms 2
-//!      and 3 push it forward over the fixed feet and wheel (the support the wheel and the feet, the
-//!      centre of mass ahead of the feet' line) and set the passive wheels down on a flat spot.
+//!   4. Arms 1-3 lift the torso until the passive wheels clear the tops on their way by 1.5 cm (straight
+//!      up, or slanted forward by kSlant: below), Arms 2 and 3 push it forward over the fixed feet and
+//!      wheel (the support the wheel and the feet, the centre of mass ahead of the feet' line) and set
+//!      the passive wheels down on a flat spot.
 //! After 2 and 4 the torso pitches about the axle to the terrain's line between the passive wheels'
 //! contact and the wheel's (settled()), so Arm 1 stays near its nominal posture on any block.
 //! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
 //! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
 //! way), at the commanded points and at the feet raised by their radius as the runner commands them,
 //! along the whole path, so no choice asks for an unreachable keyframe. The choices (the wheel's landing
-//! and the push's length) are searched depth first, the farthest first (cross()). Static stability over
+//! and the push's length) are searched depth first, the farthest first (cross()).
+//!
+//! ## The slanted lift (the step off the last block)
+//! From the last block the wheel must go down to the floor, at least sqrt(2 r H - H^2) + kWheelMargin
+//! past the field's edge (r = 6 cm: 4.1-6.8 cm for a last block of 1-6 cm), up to 0.5 m ahead of the
+//! torso: Arm 1 is then near its full stretch, and a push lifted straight up by 1.5-3.5 cm (the clearance
+//! plus the next top's step) takes the wheel out of its reach. Before the step the wheel on the last
+//! block keeps Arm 1 folded to near theta12's limit, so the torso x that allows both the fold and the
+//! reach is a window of a few cm, and where a block's edge leaves the passive wheels no flat spot in it
+//! no straight push leads on (seed 14 at 42 mm: the torso had to be at 0.86-0.90 m, the passive wheels'
+//! spots end at 0.853 m on the second block and start at 0.901 m on the third). A lift that moves the
+//! torso kSlant forward as it rises keeps the reach (at the stretch the arm's line falls about 1:2, so
+//! each cm up needs about 0.5 cm forward); with it the wheel plans try the nose-down pitches every
+//! 0.01 rad (wheel_plan()), the wheel's swing may lift forward (swing_path()) and its keyframes are
+//! checked for the stability margin (swing_margin()). The passive wheels leave their top along the slant's straight
+//! line and must stay 0.8 kClearance x the fraction of it done above the blocks, checked at 5 points
+//! (lift_clear()): between two points (6 mm along x at most) the corner arc of a step dh <= 2 cm within
+//! the field (curvature at most r^2 / (r - dh)^3, r = 5 cm) bulges about 0.4 mm over the line, less
+//! than the 2.4 mm the margin grows per point, and the line starts at least kPassiveMargin before the
+//! arc (a seeded test checks accepted lifts against brute force over the profile, the first step too). These
+//! options are used only where the straight ones alone find no way (build_exp5 searches with those for
+//! both ends first, so a plan found so is unchanged), and then at each cycle only after every straight
+//! one there has led nowhere (cross()). Static
+//! stability over
 //! the recorded support is checked at every 0.5 ms sample of the finished scenario
 //! (BasicTerrainPlanner::check_stability); build_exp5 refuses a plan that breaks it (exit 1).
 //! In the run the contacts are placed from a pose estimate of the torso and its lag behind the plan is
@@ -33,10 +57,13 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -60,6 +87,7 @@ class BlockCrawl {
   //! A swing's straight lift and the height of its top (swing_path()); lift NaN: none.
   struct Swing {
     double lift = std::numeric_limits<double>::quiet_NaN(), top = 0.0;
+    double lift_dx = 0.0;  ///< m, the lift's way forward (swing_path()'s `forward`)
   };
 
   BlockCrawl(const Blocks& field, const motion::Stance& stance)
@@ -100,6 +128,7 @@ class BlockCrawl {
     int budget = 400;
     double farthest = -1.0;
     std::string why;
+    bool slanted = false;  ///< the slanted-lift options too (file comment), after the straight ones
   };
   //! Crawls until the torso is at x >= target (file comment): a depth-first search over the cycles, the
   //! farthest wheel landing and shift first (greedy), backtracking to the nearer options (kOptions
@@ -127,20 +156,42 @@ class BlockCrawl {
       return false;
     };
     if (!a.feet_to(0.19, 0.25, 0.21)) return stop(a.message());
-    const std::vector<WheelPlan> wheels = a.wheel_options();
-    if (wheels.empty()) return stop("no flat spot ahead for the wheel");
-    for (const WheelPlan& w : wheels) {
+    // The plain options first; with search.slanted the ones that need a slanted lift (kSlant) only when
+    // none of them leads across, each generated only then (they cost a second IK scan).
+    std::vector<WheelPlan> wheels = a.wheel_options(false);
+    for (std::size_t i = 0, plain = wheels.size(); i <= wheels.size(); ++i) {
+      if (i == wheels.size()) {
+        if (i != plain || !search.slanted) break;
+        for (const WheelPlan& w : a.wheel_options(true)) {
+          const bool seen = std::any_of(wheels.begin(), wheels.end(),
+                                        [&w](const WheelPlan& o) { return o.x == w.x && o.pitch == w.pitch; });
+          if (!seen) wheels.push_back(w);
+        }
+        if (i == wheels.size()) break;
+      }
+      const WheelPlan w = wheels[i];
       BlockCrawl b = a;
       b.apply(w);
       if (!b.feet_to(0.0, 0.09, 0.08)) {
         stop(b.message());
         continue;
       }
-      const std::vector<double> shifts = b.shift_options(target);
-      if (shifts.empty()) stop("no flat spot reachable for the passive wheels");
-      for (double x : shifts) {
+      std::vector<Shift> shifts = b.shift_options(target, false);
+      for (std::size_t k = 0, plain_shifts = shifts.size(); k <= shifts.size(); ++k) {
+        if (k == shifts.size()) {
+          for (const Shift& x :
+               k == plain_shifts && search.slanted ? b.shift_options(target, true) : std::vector<Shift>{}) {
+            const bool seen = std::any_of(shifts.begin(), shifts.end(),
+                                          [&x](const Shift& o) { return o.x == x.x && o.slant == x.slant; });
+            if (!seen) shifts.push_back(x);
+          }
+          if (k == shifts.size()) {
+            if (k == 0) stop("no flat spot reachable for the passive wheels");
+            break;
+          }
+        }
         BlockCrawl d = b;
-        d.apply_shift(x);
+        d.apply_shift(shifts[k].x, shifts[k].slant);
         if (!d.ok()) continue;
         if (cross_from(d, target, search)) {
           c = std::move(d);
@@ -148,6 +199,7 @@ class BlockCrawl {
         }
       }
     }
+    if (wheels.empty()) return stop("no flat spot ahead for the wheel");
     return false;
   }
 
@@ -226,10 +278,11 @@ class BlockCrawl {
   }
 
   //! The farthest flat spot ahead of the wheel of `st` that Arm 1 reaches along a swing_path() and from
-  //! which the torso can rise for the push (shift()): its x (NaN: none) and the swing.
+  //! which the torso can rise for the push (shift()), straight up (slant 0) or slanted forward by
+  //! `slant` (lift_clear()): its x (NaN: none) and the swing.
   [[nodiscard]] double wheel_landing(const State& st, Swing& swing,
-                                     double below = std::numeric_limits<double>::infinity(),
-                                     bool lag_safe = false) const {
+                                     double below = std::numeric_limits<double>::infinity(), bool lag_safe = false,
+                                     double slant = 0.0) const {
     const double xt = st.pose.x, r = model_.body.arm1.wheel_radius;
     for (double x = std::min(xt + 0.60, below); x > st.wheel_contact.x() + 0.02; x -= 0.002) {
       if (!f_.rests_flat(x, r, kWheelMargin)) continue;
@@ -238,12 +291,55 @@ class BlockCrawl {
       State raised = st;
       raised.wheel_contact = land;
       raised = settled(raised);  // as repitch() will set it
-      raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
-      if (!reachable(raised)) continue;
-      swing = swing_path(st, 1, land);
-      if (!std::isnan(swing.lift)) return x;
+      if (slant > 0.0) {
+        const double lifted = raised_height(raised.pose.x, raised.pose.x + slant + 0.04, -raised.pose.pitch);
+        if (!lift_clear(raised, slant, lifted)) continue;
+      } else {
+        raised.pose.height = raised_height(raised.pose.x, raised.pose.x + 0.04, -raised.pose.pitch);
+        if (!reachable(raised)) continue;
+      }
+      swing = swing_path(st, 1, land, slant > 0.0);
+      if (std::isnan(swing.lift)) continue;
+      // With a slanted push (the wheel reaching far down off the last block), the swing's keyframes are
+      // also checked for static stability over the feet and the passive wheels, the support then: the
+      // wheel held far ahead moves the centre of mass towards the feet' line.
+      if (slant > 0.0) {
+        const Eigen::Vector3d lift = st.wheel_contact + Eigen::Vector3d(swing.lift_dx, 0.0, swing.lift);
+        const Eigen::Vector3d over(land.x(), land.y(), swing.top);
+        bool stable = true;
+        for (const Eigen::Vector3d& q : {lift, Eigen::Vector3d(0.5 * (lift + over)), over, land}) {
+          State k = st;
+          k.wheel_contact = q;
+          stable = stable && swing_margin(k) >= motion::kRequiredStabilityMargin;
+        }
+        if (!stable) continue;
+      }
+      return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
+  }
+  //! The static stability margin (m) of `st` over the feet and the passive wheels (the support while
+  //! the wheel swings), as BasicTerrainPlanner::check_stability() computes it at a sample.
+  [[nodiscard]] double swing_margin(const State& st) const {
+    kinematics::GroundContacts<double> c;
+    c.wheel = st.wheel_contact;
+    c.wheel_heading = st.wheel_heading;
+    c.foot2 = st.foot2;
+    c.foot3 = st.foot3;
+    const auto r = body_.torso_ik(st.pose, c, motion::nominal_joints());
+    Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = r.q;
+    q.segment<2>(9) = st.q4;
+    const robot::CentreOfMass com = robot::centre_of_mass(model_.body, masses_, q, Eigen::Vector3d::Zero(), 0.0);
+    const robot::PassiveWheels& pw = masses_.passive;
+    const auto ground = [&st](const Eigen::Vector3d& b) {
+      return motion::KeyframeBuilder::to_ground(st.pose, b).head<2>().eval();
+    };
+    std::array<Eigen::Vector2d, 8> pts;
+    pts[0] = st.foot2.head<2>();
+    pts[1] = st.foot3.head<2>();
+    pts[2] = ground(Eigen::Vector3d(pw.axle_x, pw.half_track, pw.axle_z - pw.radius));
+    pts[3] = ground(Eigen::Vector3d(pw.axle_x, -pw.half_track, pw.axle_z - pw.radius));
+    return motion::support_margin(pts, 4, ground(com.position));
   }
   //! How the wheel goes forward from a state: pitched nose-up by `pitch` > 0 about the axle first, the
   //! wheel carried up with the torso (Arm 1 alone cannot lift it onto a block of about 6 cm from the
@@ -255,15 +351,22 @@ class BlockCrawl {
     Swing swing;
   };
   [[nodiscard]] WheelPlan wheel_plan(const State& st, double below = std::numeric_limits<double>::infinity(),
-                                     bool lag_safe = false) const {
+                                     bool lag_safe = false, double slant = 0.0) const {
     WheelPlan w;
-    w.x = wheel_landing(st, w.swing, below, lag_safe);
+    w.x = wheel_landing(st, w.swing, below, lag_safe, slant);
     if (!std::isnan(w.x)) return w;
-    for (double pitch : {0.06, 0.1, 0.15, -0.04, -0.07, -0.1}) {
+    // With a slanted lift the nose-down pitches are tried every 0.01 rad: off the last block the wheel
+    // on its top binds Arm 1's fold (nose-down folds it) and the floor ahead its reach (nose-down brings
+    // it closer), 0.01 rad moving Arm 1's mount about 3.5 mm, and the pitch that allows both is narrow.
+    static constexpr double kPlain[] = {0.06, 0.1, 0.15, -0.04, -0.07, -0.1};
+    static constexpr double kFine[] = {0.06, 0.1, 0.15, -0.02, -0.03, -0.04, -0.05, -0.06, -0.07, -0.08, -0.09, -0.1};
+    const bool fine = slant > 0.0;
+    for (std::size_t i = 0; i < (fine ? std::size(kFine) : std::size(kPlain)); ++i) {
+      const double pitch = fine ? kFine[i] : kPlain[i];
       const State sp = pitch > 0.0 ? carried_up(st, pitch) : pitched(st, -st.pose.pitch + pitch);
       if (!reachable(sp)) continue;
       w.pitch = pitch;
-      w.x = wheel_landing(sp, w.swing, below, lag_safe);
+      w.x = wheel_landing(sp, w.swing, below, lag_safe, slant);
       if (!std::isnan(w.x)) return w;
     }
     w.x = std::numeric_limits<double>::quiet_NaN();
@@ -272,13 +375,14 @@ class BlockCrawl {
   //! Up to kOptions wheel plans, the farthest first, at least kOptionStep apart, whose landing is flat
   //! also kLag behind it (the open loop's torso lags its plan by 1-2.5 cm, measured, and the wheel is
   //! placed from the torso: planned within the margin of a block's rear edge, it landed on the edge and
-  //! rolled off it, at mass x1.1), then up to kOptions more without that.
-  [[nodiscard]] std::vector<WheelPlan> wheel_options() const {
+  //! rolled off it, at mass x1.1), then up to kOptions more without that. `slanted`: the same for
+  //! landings from which the torso rises for the push only along a slanted lift (kSlant).
+  [[nodiscard]] std::vector<WheelPlan> wheel_options(bool slanted = false) const {
     std::vector<WheelPlan> out;
     for (const bool lag_safe : {true, false}) {
       double below = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kOptions; ++i) {
-        const WheelPlan w = wheel_plan(p_.state(), below, lag_safe);
+        const WheelPlan w = wheel_plan(p_.state(), below, lag_safe, slanted ? kSlant : 0.0);
         if (std::isnan(w.x)) break;
         const bool seen = std::any_of(out.begin(), out.end(), [&w](const WheelPlan& o) { return o.x == w.x; });
         if (!seen) out.push_back(w);
@@ -308,20 +412,24 @@ class BlockCrawl {
   //! (the passive wheels kClearance over the tops on their way), moved forward, its pitch kept, and set
   //! down, the passive wheels resting flat, the arms reaching every point of the way, and from which the
   //! next cycle's wheel swing is possible (after repitch(); with the torso pitched first only if
-  //! `pitched_wheel`); NaN: none.
-  [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel) const {
+  //! `pitched_wheel`); NaN: none. With `slant` > 0 the lift goes slanted forward by it (lift_clear());
+  //! `lookahead` false: the next wheel swing is not checked (the search finds out: checking it with
+  //! every slanted option costs two wheel_plan() scans per candidate).
+  [[nodiscard]] double shift_target(double target, double below, bool pitched_wheel, double slant = 0.0,
+                                    bool lookahead = true) const {
     const State st = p_.state();
     Swing direct;
-    const double xt = p_.torso_x(), pitch = -st.pose.pitch;
+    const double xt = p_.torso_x(), pitch = -st.pose.pitch, x0 = xt + slant;
     const robot::PassiveWheels& pw = masses_.passive;
     const Eigen::Vector3d ax = axle(pitch);
-    for (double x = std::min({xt + kMaxPush, target + 0.05, below}); x > xt + 0.01; x -= 0.002) {
+    for (double x = std::min({xt + kMaxPush, target + 0.05, below}); x > x0 + 0.01; x -= 0.002) {
       if (!f_.rests_flat(x + ax.x(), pw.radius, kPassiveMargin)) continue;
       const double lifted = raised_height(xt, x, pitch);
+      if (slant > 0.0 && !lift_clear(st, slant, lifted)) continue;
       bool all = true;
       for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
         State s = st;
-        s.pose.x = xt + w * (x - xt);
+        s.pose.x = x0 + w * (x - x0);
         s.pose.height = lifted;
         all = all && reachable(s);
       }
@@ -329,33 +437,59 @@ class BlockCrawl {
       s.pose.x = x;
       s.pose.height = rest(x, pitch);
       if (!all || !reachable(s)) continue;
-      if (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct)))
+      if (lookahead &&
+          (pitched_wheel ? std::isnan(wheel_plan(settled(s)).x) : std::isnan(wheel_landing(settled(s), direct))))
         continue;
       return x;
     }
     return std::numeric_limits<double>::quiet_NaN();
   }
+  //! The push's lift from `st` (resting) to `lifted`, slanted forward by `slant`: the arms reach it
+  //! (at 5 points) and the passive wheels, leaving their top along a straight line, stay above the
+  //! blocks by at least 0.8 kClearance x the fraction of the lift done (they leave their rest no
+  //! flatter than the lift's own line, so no edge ahead is touched on the way).
+  [[nodiscard]] bool lift_clear(const State& st, double slant, double lifted) const {
+    const robot::PassiveWheels& pw = masses_.passive;
+    const Eigen::Vector3d ax = axle(-st.pose.pitch);
+    for (double w : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+      State s = st;
+      s.pose.x = st.pose.x + w * slant;
+      s.pose.height = st.pose.height + w * (lifted - st.pose.height);
+      const double zc = s.pose.height + ax.z(), xc = s.pose.x + ax.x();
+      if (zc < f_.sphere_centre_z(xc, pw.radius) + 0.8 * w * kClearance || !reachable(s)) return false;
+    }
+    return true;
+  }
+  //! A push (apply_shift()): to torso x, its lift slanted forward by `slant` (0: straight up).
+  struct Shift {
+    double x = std::numeric_limits<double>::quiet_NaN(), slant = 0.0;
+  };
   //! Up to kOptions shift targets, the farthest first, at least kOptionStep apart, from which the next
-  //! wheel swing needs no pitching, then up to kOptions from which it does.
-  [[nodiscard]] std::vector<double> shift_options(double target) const {
-    std::vector<double> out;
-    for (const bool pitched_wheel : {false, true}) {
+  //! wheel swing needs no pitching, then up to kOptions from which it does. `slanted`: up to kOptions
+  //! with the straight lift, then kOptions with the slanted one, the next wheel swing not checked.
+  [[nodiscard]] std::vector<Shift> shift_options(double target, bool slanted = false) const {
+    std::vector<Shift> out;
+    for (const int pass : {0, 1}) {
+      const bool pitched_wheel = pass == 1;
+      const double slant = slanted && pass == 1 ? kSlant : 0.0;
       double below = std::numeric_limits<double>::infinity();
       for (int i = 0; i < kOptions; ++i) {
-        const double x = shift_target(target, below, pitched_wheel);
+        const double x = shift_target(target, below, pitched_wheel, slant, !slanted);
         if (std::isnan(x)) break;
-        if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+        const bool seen =
+            std::any_of(out.begin(), out.end(), [x, slant](const Shift& o) { return o.x == x && o.slant == slant; });
+        if (!seen) out.push_back(Shift{x, slant});
         below = x - kOptionStep;
       }
     }
     return out;
   }
   //! The shift to torso x (shift_target()), then repitch().
-  void apply_shift(double x) {
+  void apply_shift(double x, double slant = 0.0) {
     const State st = p_.state();
     const double xt = p_.torso_x(), pitch = -st.pose.pitch;
     const double lifted = raised_height(xt, x, pitch);
-    p_.shift_torso(xt, lifted, kLift);
+    p_.shift_torso(xt + slant, lifted, kLift);
     p_.shift_torso(x, lifted, kPush);
     p_.shift_torso(x, rest(x, pitch), kLift);
     repitch();
@@ -389,6 +523,7 @@ class BlockCrawl {
   static constexpr double kRepitch = 0.5;         ///< s
   static constexpr int kOptions = 3;              ///< wheel landings and shifts tried per cycle
   static constexpr double kOptionStep = 0.02;     ///< m, between two options
+  static constexpr double kSlant = 0.03;          ///< m, a slanted lift's way forward (lift_clear())
 
  private:
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
@@ -399,7 +534,20 @@ class BlockCrawl {
   [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
     return swing_path(p_.state(), which, land);
   }
-  [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land) const {
+  //! `forward` (the wheel's swings with a slanted push): where no straight lift is found, lifts slanted
+  //! forward by 1 or 2 cm are tried (the wheel near the last block's edge with Arm 1 folded near
+  //! theta12's limit: lifting straight up folds it further, forward unfolds it), the sphere kept off the
+  //! blocks along the lift too.
+  [[nodiscard]] Swing swing_path(const State& st, int which, const Eigen::Vector3d& land, bool forward = false) const {
+    for (const double dx : {0.0, 0.01, 0.02}) {
+      if (dx > 0.0 && !forward) break;
+      const Swing w = lifted_swing(st, which, land, dx);
+      if (!std::isnan(w.lift)) return w;
+    }
+    return {};
+  }
+  //! swing_path() with its lift slanted forward by dx.
+  [[nodiscard]] Swing lifted_swing(const State& st, int which, const Eigen::Vector3d& land, double dx) const {
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const double r = which == 1 ? model_.body.arm1.wheel_radius : Planner::kFootRadius;
     State s = st;
@@ -407,7 +555,13 @@ class BlockCrawl {
     p = land;
     if (!reachable(s)) return {};
     for (double l = kSwingLift; l < 0.08; l += 0.005) {
-      const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, l);
+      const Eigen::Vector3d lift = a + Eigen::Vector3d(dx, 0.0, l);
+      bool off = true;  // the slanted lift itself clear of the blocks (rising from a rest)
+      for (double w = 0.1; w <= 1.0 + 1e-9 && dx > 0.0; w += 0.1) {
+        const Eigen::Vector3d c = a + w * (lift - a);
+        off = off && c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.5 * w * kSwingLift;
+      }
+      if (!off) continue;
       p = lift;
       if (!reachable(s)) return {};  // higher lifts reach no better
       for (double top = std::max(land.z(), lift.z()) + 0.005; top < land.z() + 0.12; top += 0.005) {
@@ -422,7 +576,7 @@ class BlockCrawl {
           p = lift + w * (over - lift);
           reach = reach && reachable(s);
         }
-        if (reach) return {l, top};
+        if (reach) return {l, top, dx};
       }
     }
     return {};
@@ -431,7 +585,7 @@ class BlockCrawl {
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
     const State& st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
-    const Eigen::Vector3d lift = a + Eigen::Vector3d(0.0, 0.0, w.lift), over(land.x(), land.y(), w.top);
+    const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
     if (which == 1) {
       p_.wheel_to(lift, 0.2 * duration);
       p_.wheel_to(over, 0.5 * duration);
@@ -487,11 +641,14 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   // Past the far edge with the passive wheels too, down on the floor behind it; where no way to that is
   // found, the torso 5 cm past the edge, the passive wheels still on the last block.
   detail::BlockCrawl crawl(field, stance);
-  detail::BlockCrawl::Search search;
-  if (!detail::BlockCrawl::cross(crawl, field.x_end() + 0.15 + 0.06, search)) {
+  // The straight options alone first, for both ends (a plan found so stays as it is), then with the
+  // slanted lift's options (exp5.hpp's file comment), each search at most 400 cycles.
+  bool found = false;
+  for (int pass = 0; pass < 4 && !found; ++pass) {
     crawl = detail::BlockCrawl(field, stance);
-    search = detail::BlockCrawl::Search{};
-    detail::BlockCrawl::cross(crawl, field.x_end() + 0.05, search);
+    detail::BlockCrawl::Search search;
+    search.slanted = pass >= 2;
+    found = detail::BlockCrawl::cross(crawl, field.x_end() + (pass % 2 == 0 ? 0.15 + 0.06 : 0.05), search);
   }
   auto& p = crawl.planner();
   if (!crawl.ok()) {

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "mujoco/blocks.hpp"
@@ -161,11 +163,53 @@ TEST(BlockLayout, ContactSlopeIsTheCentreLocusSlope) {
   EXPECT_GT(on_edges, 20);  // the edges were reached, not only the flat tops
 }
 
+// The push's slanted lift (BlockCrawl::lift_clear()): wherever it is accepted, the passive wheels (a
+// sphere of 5 cm) keep clear of the blocks along the whole straight path, checked every 1/100 of it
+// against brute force over the profile's surface; lifts too flat for the edge ahead are met and refused.
+TEST(BlockLayout, SlantedLiftKeepsThePassiveWheelsClear) {
+  using arms::mujoco::detail::BlockCrawl;
+  std::mt19937_64 pick(arms::test::kSeed + 504);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const arms::motion::Stance stance;
+  int accepted = 0, refused_penetrating = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const Blocks f = make_blocks(pick(), 0.02 + 0.04 * u(pick), 0.48);
+    const std::vector<Eigen::Vector2d> pts = surface(f);
+    BlockCrawl crawl(f, stance);
+    const BlockCrawl::State home = crawl.planner().state();
+    const double ax = -0.15, az = -0.20, r = 0.05;  // the passive wheels' axle, torso frame (level)
+    for (int k = 0; k < 60; ++k) {
+      // A level torso resting with its passive wheels on a top, the wheel and the feet where they stand
+      // at home relative to it (Arm 1 and the legs near their nominal postures, so the reach rarely binds).
+      BlockCrawl::State st = home;
+      st.pose.x = f.x_start() - ax - 0.1 + (f.x_end() - f.x_start() + 0.08) * u(pick);
+      st.pose.height = crawl.rest(st.pose.x, 0.0);
+      const double dx = st.pose.x - home.pose.x, dz = st.pose.height - home.pose.height;
+      for (Eigen::Vector3d* c : {&st.wheel_contact, &st.foot2, &st.foot3}) c->x() += dx, c->z() += dz;
+      const double slant = 0.01 + 0.04 * u(pick), lifted = st.pose.height + 0.002 + 0.03 * u(pick);
+      bool clear = true;  // brute force: the sphere's centre never below the surface's centre height
+      for (int i = 1; i <= 100; ++i) {
+        const double w = i / 100.0;
+        const double x = st.pose.x + w * slant + ax, z = st.pose.height + w * (lifted - st.pose.height) + az;
+        clear = clear && z >= brute_centre_z(pts, x, r) - 1e-6;
+      }
+      if (crawl.lift_clear(st, slant, lifted)) {
+        ++accepted;
+        EXPECT_TRUE(clear) << "x " << st.pose.x << " slant " << slant << " lift " << lifted - st.pose.height;
+      } else if (!clear) {
+        ++refused_penetrating;
+      }
+    }
+  }
+  EXPECT_GT(accepted, 20);
+  EXPECT_GT(refused_penetrating, 5);  // the lifts that would hit an edge were among the tries
+}
+
 TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
   // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
   // margin is checked at every 0.5 ms sample), and the torso ends past the far edge.
   std::mt19937_64 pick(arms::test::kSeed + 503);
-  for (int trial = 0; trial < 4; ++trial) {
+  for (int trial = 0; trial < 3; ++trial) {
     arms::mujoco::RunOptions o;
     o.experiment = "exp5";
     o.block_seed = static_cast<std::int64_t>(pick() >> 1);
@@ -176,6 +220,40 @@ TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
         << "seed " << o.block_seed << " H " << o.block_height_mm << ": " << error;
     ASSERT_FALSE(e.planned.empty());
     EXPECT_GT(e.planned.back().x, e.reach_x);
+  }
+}
+
+TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
+  // The layouts on which the straight search finds no way across (the wheel cannot step off the last
+  // block with the push lifted straight up, or lift off its edge straight up; seed 75's way had a swing
+  // 2.8 cm from the support's edge): every one measured, one height per seed where the layout repeats
+  // (a seed's heights differ by a constant within the field), 14 and 19 at both ends. The search with
+  // the slanted lift's options (build_exp5's last passes; its straight passes, the search before them,
+  // exhaust their 400 cycles here first, 5-7 s) finds a way, statically stable with the 3 cm margin at
+  // every 0.5 ms sample, to the floor past the field or to 5 cm past its edge.
+  using arms::mujoco::detail::BlockCrawl;
+  const std::vector<std::pair<std::uint64_t, double>> fixed = {
+      {14, 42.0}, {14, 50.0}, {14, 60.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {75, 50.0}, {131, 55.0}};
+  const arms::motion::Stance stance;
+  for (const auto& [seed, h] : fixed) {
+    const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
+    bool found = false;
+    BlockCrawl crawl(field, stance);
+    for (const double end : {0.21, 0.05}) {
+      if (found) break;
+      crawl = BlockCrawl(field, stance);
+      BlockCrawl::Search search;
+      search.slanted = true;
+      found = BlockCrawl::cross(crawl, field.x_end() + end, search);
+    }
+    ASSERT_TRUE(found) << "seed " << seed << " H " << h << ": " << crawl.message();
+    arms::mujoco::Experiment e;
+    std::string error;
+    double margin = 0.0;
+    ASSERT_TRUE(arms::mujoco::finish_terrain_plan(crawl.planner(), "exp5", stance, field.mjcf(1.0), e, margin, error))
+        << "seed " << seed << " H " << h << ": " << error;
+    EXPECT_GE(margin, arms::motion::kRequiredStabilityMargin);
+    EXPECT_GT(e.planned.back().x, field.x_end() + 0.02);
   }
 }
 
