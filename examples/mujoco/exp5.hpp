@@ -100,11 +100,7 @@ class BlockCrawl {
   //! Arms 1-3 reach `st` on their nominal branches with kMargin from every limit (file comment).
   [[nodiscard]] bool reachable(const State& st) const {
     for (int raised = 0; raised < 2; ++raised) {
-      kinematics::GroundContacts<double> c;
-      c.wheel = st.wheel_contact;
-      c.wheel_heading = st.wheel_heading;
-      c.foot2 = st.foot2;
-      c.foot3 = st.foot3;
+      kinematics::GroundContacts<double> c = st.contacts();
       if (raised == 1) {
         c.foot2.z() += Planner::kFootRadius;
         c.foot3.z() += Planner::kFootRadius;
@@ -321,12 +317,7 @@ class BlockCrawl {
   //! The static stability margin (m) of `st` over the feet and the passive wheels (the support while
   //! the wheel swings), as BasicTerrainPlanner::check_stability() computes it at a sample.
   [[nodiscard]] double swing_margin(const State& st) const {
-    kinematics::GroundContacts<double> c;
-    c.wheel = st.wheel_contact;
-    c.wheel_heading = st.wheel_heading;
-    c.foot2 = st.foot2;
-    c.foot3 = st.foot3;
-    const auto r = body_.torso_ik(st.pose, c, motion::nominal_joints());
+    const auto r = body_.torso_ik(st.pose, st.contacts(), motion::nominal_joints());
     Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = r.q;
     q.segment<2>(9) = st.q4;
     const robot::CentreOfMass com = robot::centre_of_mass(model_.body, masses_, q, Eigen::Vector3d::Zero(), 0.0);

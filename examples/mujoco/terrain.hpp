@@ -376,11 +376,7 @@ class BasicTerrainPlanner {
 
   //! The centre of mass of state `st` in the course's (x, z) plane (the arms' IK from the last solution).
   [[nodiscard]] Eigen::Vector2d centre_of_mass_xz(const State& st) const {
-    kinematics::GroundContacts<double> contacts;
-    contacts.wheel = st.wheel_contact;
-    contacts.wheel_heading = st.wheel_heading;
-    contacts.foot2 = st.foot2;
-    contacts.foot3 = st.foot3;
+    const kinematics::GroundContacts<double> contacts = st.contacts();
     Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = com_seed_;
     const kinematics::PostureResult<double> posture = whole_.torso_ik(st.pose, contacts, q);
     q = posture.q;
@@ -565,11 +561,7 @@ class BasicTerrainPlanner {
   //! pitch plus the shank angle phi1 + phi2 (wheel_arm.hpp) of the arms' IK. The wheel's own turn is this
   //! plus theta_w (the wheel joint turns about the fork's y axis, steering 0).
   [[nodiscard]] double fork_angle(const State& st) const {
-    kinematics::GroundContacts<double> contacts;
-    contacts.wheel = st.wheel_contact;
-    contacts.wheel_heading = st.wheel_heading;
-    contacts.foot2 = st.foot2;
-    contacts.foot3 = st.foot3;
+    const kinematics::GroundContacts<double> contacts = st.contacts();
     const kinematics::PostureResult<double> posture = whole_.torso_ik(st.pose, contacts, com_seed_);
     com_seed_.segment<9>(0) = posture.q.segment<9>(0);
     const kinematics::WheelArmParameters<double>& a1 = model_.body.arm1;

@@ -127,6 +127,17 @@ class KeyframeBuilder {
     Vector3 foot3 = Vector3::Zero();          ///< ground frame, m
     Vector2 q4 = Vector2::Zero();             ///< Arm 4's theta41, theta42, rad
     double wheel_rate = 0.0;                  ///< rad/s
+
+    //! The ground contacts of this state (the wheel's, with its heading, and the feet), as the whole-body
+    //! IK takes them.
+    [[nodiscard]] kinematics::GroundContacts<double> contacts() const noexcept {
+      kinematics::GroundContacts<double> c;
+      c.wheel = wheel_contact;
+      c.wheel_heading = wheel_heading;
+      c.foot2 = foot2;
+      c.foot3 = foot3;
+      return c;
+    }
   };
 
   //! The state of the home posture `s` at torso pose (x, y, yaw) (feet on the ground).
@@ -158,14 +169,9 @@ class KeyframeBuilder {
   //! of order or refused by Scenario::add() (e.g. keyframes too steep: scenario.hpp).
   bool add(double t, const State& state) {
     if (failed_) return false;
-    kinematics::GroundContacts<double> contacts;
-    contacts.wheel = state.wheel_contact;
-    contacts.wheel_heading = state.wheel_heading;
-    contacts.foot2 = state.foot2;
-    contacts.foot3 = state.foot3;
     Eigen::Matrix<double, kinematics::kArmJointCount, 1> current = q_;
     current.segment<2>(9) = state.q4;
-    const kinematics::PostureResult<double> posture = body_.torso_ik(state.pose, contacts, current);
+    const kinematics::PostureResult<double> posture = body_.torso_ik(state.pose, state.contacts(), current);
     for (std::size_t a = 0; a < 3; ++a) {
       if (posture.arm_status[a] != kinematics::IkStatus::kOk) return fail(t, static_cast<int>(a) + 1, posture.arm_status[a]);
     }
