@@ -44,8 +44,7 @@
 //! ## Bounded work per call (N = 3, the trajectory modifier's horizon)
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
 //! Otherwise: 3 divisions (one per minimiser, after its piece is chosen,
-//! detail::backward3, which picks once, on whether m_2 is clamped, a copy
-//! with G_1''s layout known), at most 2 + 4 piece tests (G_1' has at most 3 pieces,
+//! detail::backward3), at most 2 + 4 piece tests (G_1' has at most 3 pieces,
 //! G_0' at most 5), and the forward pass of 3 clamps with 12 row checks
 //! (packed, two or four at a time, where SSE2 is there: detail::RowTester). The
 //! backward pass of N = 3 has no loop; no loop runs more than 3 times;
@@ -379,14 +378,10 @@ struct RowTester<float> {
 //! spilled its pieces and the minimisers to memory (about 20 instructions of
 //! the hard path).
 //! Bounded work: 3 divisions, at most 2 + 4 piece tests, no loop.
-//! kBothSides: the caller has checked that m_2 is not clamped (u_2 in
-//! [vl, vh]), so has_left and has_right below are true and every select of
-//! the layout on them folds away at compile time; the operations on the data
-//! are the same, so is the result, bit for bit.
-template <typename Scalar, bool kBothSides>
-[[gnu::always_inline]] inline void backward3_layout(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
-                                                    Scalar vl, Scalar vh, Scalar al, Scalar ah,
-                                                    std::array<Scalar, 3>& m) noexcept {
+template <typename Scalar>
+[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
+                                             Scalar vl, Scalar vh, Scalar al, Scalar ah,
+                                             std::array<Scalar, 3>& m) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Scalar w0 = weight[0];
   const Scalar w1 = weight[1];
@@ -402,8 +397,8 @@ template <typename Scalar, bool kBothSides>
   // G_1' as shift_and_add lays it out: pieces [left, flat, right] with starts
   // [-inf, m2 - ah, m2 - al], less the far branch when m_2 was clamped (then
   // the flat piece starts at -inf when it comes first).
-  const bool has_left = kBothSides || !(u2 < vl);
-  const bool has_right = kBothSides || !(u2 > vh);
+  const bool has_left = !(u2 < vl);
+  const bool has_right = !(u2 > vh);
   const Scalar side_slope = w2 + w1;
   const Scalar left_offset = (o2 + w2 * ah) - wd1;
   const Scalar flat_slope = Scalar(0) + w1;
@@ -524,25 +519,6 @@ template <typename Scalar, bool kBothSides>
   } while (false);
   const Scalar u0 = std::min(std::max(-pending_offset / pending_slope, pending_start), end);
   m[0] = std::min(std::max(u0, vl), vh);
-}
-
-//! backward3_layout, dispatched once on whether m_2 is clamped: the unclamped
-//! case (G_1' with all three pieces, the common one whenever the newest
-//! command step is inside the velocity limits) runs a copy without the
-//! layout's selects (about 20 instructions); u_2 is formed by the same
-//! operations as inside, so the compiler forms it once.
-template <typename Scalar>
-[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
-                                             Scalar vl, Scalar vh, Scalar al, Scalar ah,
-                                             std::array<Scalar, 3>& m) noexcept {
-  const Scalar w2 = weight[2];
-  const Scalar o2 = -w2 * d[2];
-  const Scalar u2 = -o2 / w2;
-  if (!(u2 < vl) && !(u2 > vh)) {
-    backward3_layout<Scalar, true>(d, weight, vl, vh, al, ah, m);
-  } else {
-    backward3_layout<Scalar, false>(d, weight, vl, vh, al, ah, m);
-  }
 }
 
 //! The targets in first differences, d_0 = c_0 - ref1, d_h = c_h - c_{h-1}:
