@@ -21,6 +21,9 @@ if [[ $mode == sanitize ]]; then
         -DARMS_WARNINGS_AS_ERRORS=ON -DARMS_SANITIZE=address,undefined -DARMS_BUILD_BENCHMARKS=OFF \
         -DARMS_WITH_CORTEX_M7=OFF -DARMS_FUZZ_REPLAYS=OFF >/dev/null
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # Half the random instances of the randomized tests (tests/support/test_main.cpp): the sanitizers look
+  # for memory and undefined-behaviour faults on the same paths, the Release build runs them all.
+  export ARMS_TEST_SCALE=${ARMS_TEST_SCALE:-0.5}
 else
   build=build
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DARMS_WARNINGS_AS_ERRORS=ON >/dev/null

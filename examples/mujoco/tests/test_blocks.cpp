@@ -232,8 +232,14 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
   // exhaust their 400 cycles here first, 5-7 s) finds a way, statically stable with the 3 cm margin at
   // every 0.5 ms sample, to the floor past the field or to 5 cm past its edge.
   using arms::mujoco::detail::BlockCrawl;
-  const std::vector<std::pair<std::uint64_t, double>> fixed = {
-      {14, 42.0}, {14, 50.0}, {14, 60.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {75, 50.0}, {131, 55.0}};
+  std::vector<std::pair<std::uint64_t, double>> fixed = {
+      {14, 42.0}, {14, 60.0}, {75, 50.0}, {14, 50.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {131, 55.0}};
+#ifdef ARMS_SANITIZED_BUILD
+  // Under the sanitizers (they look for memory and undefined-behaviour faults, not for more layouts) the
+  // first three take the search through each of its slanted options: the slanted push, the wheel's
+  // forward lift and the swing's stability check. The Release build plans all nine.
+  fixed.resize(3);
+#endif
   const arms::motion::Stance stance;
   for (const auto& [seed, h] : fixed) {
     const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
