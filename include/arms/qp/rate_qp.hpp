@@ -652,3 +652,6 @@ template <typename Scalar, std::size_t N>
 }
 
 }  // namespace arms::qp
+
+// Only this header's packed row tests use it: not left defined for the code that includes it.
+#undef ARMS_QP_SSE2_ROWS
