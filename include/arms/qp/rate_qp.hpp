@@ -531,21 +531,19 @@ template <typename Scalar, std::size_t N>
   return d;
 }
 
-//! solve() once the fast path has failed: the backward and the forward pass
-//! (the differences formed again, by the same operations: the same bits). Not
-//! inlined into solve(), so that the fast path is compiled on its own and
-//! small enough to be inlined into its caller: sharing one body, the compiler
-//! loaded the bounds for the packed row tests as pairs and unpacked them on the
-//! fast path too (6 instructions of every unmodified sample).
+//! solve() once the fast path has failed: the backward and the forward pass,
+//! from the differences d and p = ref1 - ref2 that the fast path formed.
+//! Always inlined into the two out-of-line entries below, which differ only in
+//! how d and p arrive.
 template <typename Scalar, std::size_t N>
-[[gnu::noinline]] RateQpSolution<Scalar, N> solve_modified(const RateQpProblem<Scalar, N>& problem) noexcept {
+[[gnu::always_inline]] inline RateQpSolution<Scalar, N> solve_modified_from(const RateQpProblem<Scalar, N>& problem,
+                                                                            const std::array<Scalar, N>& d,
+                                                                            Scalar p) noexcept {
   constexpr int kN = static_cast<int>(N);
   const Scalar vl = problem.step_min;
   const Scalar vh = problem.step_max;
   const Scalar al = problem.curvature_min;
   const Scalar ah = problem.curvature_max;
-  const std::array<Scalar, N> d = differences(problem);
-  const Scalar p = problem.ref1 - problem.ref2;
   RateQpSolution<Scalar, N> solution;
 
   // Backward pass: m[h] = argmin over [vl, vh] of G_h. Two piece lists used
@@ -600,6 +598,27 @@ template <typename Scalar, std::size_t N>
   return solution;
 }
 
+//! The hard path for any N, out of line: the differences formed again, by the
+//! same operations (the same bits). Not inlined into solve(), so that the fast
+//! path is compiled on its own and small enough to be inlined into its caller:
+//! sharing one body, the compiler loaded the bounds for the packed row tests as
+//! pairs and unpacked them on the fast path too (6 instructions of every
+//! unmodified sample).
+template <typename Scalar, std::size_t N>
+[[gnu::noinline]] RateQpSolution<Scalar, N> solve_modified(const RateQpProblem<Scalar, N>& problem) noexcept {
+  return solve_modified_from(problem, differences(problem), problem.ref1 - problem.ref2);
+}
+
+//! The hard path for N = 3, out of line like solve_modified, but taking the
+//! fast path's differences (the same bits) in registers instead of forming
+//! them again from memory: 14 instructions less per modified sample of the
+//! composed step (double), the fast path unchanged.
+template <typename Scalar>
+[[gnu::noinline]] RateQpSolution<Scalar, 3> solve_modified3(const RateQpProblem<Scalar, 3>& problem, Scalar d0, Scalar d1,
+                                                           Scalar d2, Scalar p) noexcept {
+  return solve_modified_from(problem, std::array<Scalar, 3>{d0, d1, d2}, p);
+}
+
 }  // namespace detail
 
 //! Solves the step-1 QP exactly. O(N^2), no heap, no iteration.
@@ -648,7 +667,11 @@ template <typename Scalar, std::size_t N>
     }
   }
 
-  return detail::solve_modified(problem);
+  if constexpr (N == 3) {
+    return detail::solve_modified3(problem, d[0], d[1], d[2], p);
+  } else {
+    return detail::solve_modified(problem);
+  }
 }
 
 }  // namespace arms::qp

@@ -202,10 +202,8 @@ class JointTrajectoryModifier {
   //! One sample: theta_cmd[k] in, theta_ref[k] out (two samples late).
   [[nodiscard]] TrajectorySample<Scalar> step(Scalar raw_command) noexcept {
     TrajectorySample<Scalar> out;
-    const Scalar ref1 = step1_.ref1();
-    const Scalar ref2 = step1_.ref2();
     if (error_ != ConfigError::kNone) {
-      out.phi_ref = out.theta_ref = ref1;
+      out.phi_ref = out.theta_ref = step1_.ref1();
       out.status = TrajectoryStatus::kInvalidConfiguration;
       return out;
     }
@@ -213,6 +211,9 @@ class JointTrajectoryModifier {
     const bool clamped = std::isfinite(raw_command) && !(std::fabs(raw_command) <= range_);
     const Scalar command = clamped ? std::min(std::max(raw_command, -range_), range_) : raw_command;
     const VelocityAccelerationResult<Scalar> s1 = step1_.propose(command);
+    // Read after step 1 (which leaves them unchanged): not held across its out-of-line hard path.
+    const Scalar ref1 = step1_.ref1();
+    const Scalar ref2 = step1_.ref2();
     out.phi_ref = s1.phi_ref;
     out.active_rows = s1.active_rows;
     out.modified = s1.command_rejected || s1.qp_status != qp::RateQpStatus::kUnmodified;
