@@ -820,6 +820,48 @@ TEST(RateQp, BackwardPassForThreeIsTheGeneralPassBitForBit) {
   check_backward3_is_general<float>(arms::test::scaled(20000), arms::test::kSeed + 42);
 }
 
+// solve()'s N = 3 hard path (detail::solve_modified3, handed the fast path's differences) against the
+// general entry (detail::solve_modified, which forms them again from the problem), bit for bit: phi, the
+// active rows and the status, in double and float, on random and degenerate instances. The oracle tests
+// above check the answer; this one checks that the two entries are the same computation.
+template <typename Scalar>
+void check_solve3_is_general_entry(long count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  long modified = 0;
+  for (long n = 0; n < count; ++n) {
+    const Problem<double, 3> d = n % 2 == 0 ? random_problem<3>(rng) : degenerate_problem<3>(rng);
+    qp::RateQpProblem<Scalar, 3> q;
+    for (int h = 0; h < 3; ++h) {
+      q.command[idx(h)] = static_cast<Scalar>(d.command[idx(h)]);
+      q.weight[idx(h)] = static_cast<Scalar>(d.weight[idx(h)]);
+    }
+    q.ref1 = static_cast<Scalar>(d.ref1);
+    q.ref2 = static_cast<Scalar>(d.ref2);
+    q.step_min = static_cast<Scalar>(d.step_min);
+    q.step_max = static_cast<Scalar>(d.step_max);
+    q.curvature_min = static_cast<Scalar>(d.curvature_min);
+    q.curvature_max = static_cast<Scalar>(d.curvature_max);
+    const qp::RateQpSolution<Scalar, 3> s = qp::solve(q);
+    if (s.status == qp::RateQpStatus::kUnmodified) continue;
+    ++modified;
+    const qp::RateQpSolution<Scalar, 3> general = qp::detail::solve_modified(q);
+    ASSERT_EQ(s.status, general.status) << "instance " << n << "\n" << describe(d);
+    ASSERT_EQ(s.active_rows, general.active_rows) << "instance " << n << "\n" << describe(d);
+    for (int h = 0; h < 3; ++h) {
+      ASSERT_TRUE(arms::detail::exactly_equal(s.phi[idx(h)], general.phi[idx(h)]) &&
+                  std::signbit(s.phi[idx(h)]) == std::signbit(general.phi[idx(h)]))
+          << "instance " << n << ", phi_" << h << ": " << s.phi[idx(h)] << " vs " << general.phi[idx(h)] << "\n"
+          << describe(d);
+    }
+  }
+  EXPECT_GT(modified, count / 4);  // the comparison ran on the hard path, not only on the fast one
+}
+
+TEST(RateQp, HardPathForThreeIsTheGeneralEntryBitForBit) {
+  check_solve3_is_general_entry<double>(arms::test::scaled(20000), arms::test::kSeed + 43);
+  check_solve3_is_general_entry<float>(arms::test::scaled(20000), arms::test::kSeed + 44);
+}
+
 // The forward pass's packed row tests (detail::RowTester) against the portable
 // four tests (detail::row_bits_portable), bit for bit: u and a on, within a
 // few ulps of, and away from each bound, at every scale the rows meet, signed
