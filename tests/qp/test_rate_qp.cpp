@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -820,10 +821,11 @@ TEST(RateQp, BackwardPassForThreeIsTheGeneralPassBitForBit) {
   check_backward3_is_general<float>(arms::test::scaled(20000), arms::test::kSeed + 42);
 }
 
-// solve()'s N = 3 hard path (detail::solve_modified3, handed the fast path's differences) against the
-// general entry (detail::solve_modified, which forms them again from the problem), bit for bit: phi, the
-// active rows and the status, in double and float, on random and degenerate instances. The oracle tests
-// above check the answer; this one checks that the two entries are the same computation.
+// The N = 3 hard path handed the differences (detail::solve_modified3, solve()'s in double) against the
+// general entry (detail::solve_modified, which forms them again from the problem, solve()'s in float), bit
+// for bit: phi, the active rows and the status, and solve() against both, in double and float, on random
+// and degenerate instances. The oracle tests above check the answer; this one checks that the entries are
+// the same computation.
 template <typename Scalar>
 void check_solve3_is_general_entry(long count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -845,13 +847,18 @@ void check_solve3_is_general_entry(long count, std::uint64_t seed) {
     if (s.status == qp::RateQpStatus::kUnmodified) continue;
     ++modified;
     const qp::RateQpSolution<Scalar, 3> general = qp::detail::solve_modified(q);
-    ASSERT_EQ(s.status, general.status) << "instance " << n << "\n" << describe(d);
-    ASSERT_EQ(s.active_rows, general.active_rows) << "instance " << n << "\n" << describe(d);
-    for (int h = 0; h < 3; ++h) {
-      ASSERT_TRUE(arms::detail::exactly_equal(s.phi[idx(h)], general.phi[idx(h)]) &&
-                  std::signbit(s.phi[idx(h)]) == std::signbit(general.phi[idx(h)]))
-          << "instance " << n << ", phi_" << h << ": " << s.phi[idx(h)] << " vs " << general.phi[idx(h)] << "\n"
-          << describe(d);
+    const std::array<Scalar, 3> diff = qp::detail::differences(q);
+    const qp::RateQpSolution<Scalar, 3> handed =
+        qp::detail::solve_modified3(q, diff[0], diff[1], diff[2], q.ref1 - q.ref2);
+    for (const qp::RateQpSolution<Scalar, 3>* x : {&s, &handed}) {
+      ASSERT_EQ(x->status, general.status) << "instance " << n << "\n" << describe(d);
+      ASSERT_EQ(x->active_rows, general.active_rows) << "instance " << n << "\n" << describe(d);
+      for (int h = 0; h < 3; ++h) {
+        ASSERT_TRUE(arms::detail::exactly_equal(x->phi[idx(h)], general.phi[idx(h)]) &&
+                    std::signbit(x->phi[idx(h)]) == std::signbit(general.phi[idx(h)]))
+            << "instance " << n << ", phi_" << h << ": " << x->phi[idx(h)] << " vs " << general.phi[idx(h)] << "\n"
+            << describe(d);
+      }
     }
   }
   EXPECT_GT(modified, count / 4);  // the comparison ran on the hard path, not only on the fast one

@@ -612,7 +612,10 @@ template <typename Scalar, std::size_t N>
 //! The hard path for N = 3, out of line like solve_modified, but taking the
 //! fast path's differences (the same bits) in registers instead of forming
 //! them again from memory: 14 instructions less per modified sample of the
-//! composed step (double), the fast path unchanged.
+//! composed step, the fast path unchanged. solve() uses it for double only:
+//! in float it saved no instruction and timed about 5 % slower on the busy and
+//! worst streams (and its fast path a few per cent slower), so float keeps
+//! solve_modified.
 template <typename Scalar>
 [[gnu::noinline]] RateQpSolution<Scalar, 3> solve_modified3(const RateQpProblem<Scalar, 3>& problem, Scalar d0, Scalar d1,
                                                            Scalar d2, Scalar p) noexcept {
@@ -667,7 +670,7 @@ template <typename Scalar, std::size_t N>
     }
   }
 
-  if constexpr (N == 3) {
+  if constexpr (N == 3 && std::is_same_v<Scalar, double>) {
     return detail::solve_modified3(problem, d[0], d[1], d[2], p);
   } else {
     return detail::solve_modified(problem);
