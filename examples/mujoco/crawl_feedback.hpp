@@ -38,6 +38,17 @@
 //! exp3's and exp4's SlipCompensation, and 5 mrad per axis of the orientation; from --seed, none at seed
 //! 0), held between samples and low-passed (first order, 0.05 s); the plan's pose is passed through the
 //! same filter before the two are compared, so the filter's lag in a push does not read as the torso's.
+//!  * The total bound. D restarts every phase and is folded into the stance offsets, and the aim follows
+//!    the torso's whole error, so without a bound a torso that has lost its plan (fallen, turned) drives
+//!    the corrections on phase after phase: in the paper's trajectory mode, before the swings' commands
+//!    were kept within the joints' rates (exp5.hpp, segment_time()), a run that had failed drove 22 m
+//!    back. So every contact's command stays within kMaxTotal (6 cm) of the plan's, the wheel's heading
+//!    within kMaxTotalTurn (0.1 rad) and its angle command within kMaxTotal / r of the plan's (the turn
+//!    that rolls it by kMaxTotal), whatever the estimate. Why it holds: held() and the aim are moved
+//!    onto the ball of radius kMaxTotal about the plan's command of the same sample (bounded()), so the
+//!    folded offsets are within it too; a swinging contact's command is a convex blend of the two, so it
+//!    stays in the ball; the reach guard only moves a command towards the plan's (plan + l (c - plan),
+//!    0 <= l <= 1); the headings are clamped likewise (turn()), and the wheel's angle term is clamped.
 //! Per sample: no allocation, no exception, bounded work (the keyframe index only moves forward; a swing's
 //! end is searched once at its start; at most 3 x (2 + kGuardSteps) analytic IKs).
 #pragma once
@@ -123,6 +134,8 @@ class CrawlFeedback {
   static constexpr double kMaxSpeed = 0.03;        ///< m/s per axis, rad/s for the turn
   static constexpr double kMaxAcceleration = 0.2;  ///< m/s^2 per axis, rad/s^2 for the turn
   static constexpr double kMaxOffset = 0.04;       ///< m per axis, rad for the turn
+  static constexpr double kMaxTotal = 0.06;        ///< m, each contact's command from the plan's, in all
+  static constexpr double kMaxTotalTurn = 0.1;     ///< rad, the wheel's heading from the plan's, in all
 
   //! `keys` from the planner (BasicTerrainPlanner::keys(), at least one), `lead_in` the run's time (s) before
   //! the scenario's start.
@@ -168,7 +181,7 @@ class CrawlFeedback {
       for (std::size_t i = 0; i < 3; ++i) {
         if (!contacts_[i].swinging) contacts_[i].offset = now[i] - *cmd[i];
       }
-      heading_offset_ += psi_;
+      heading_offset_ = turn(heading_offset_ + psi_);
       d_ = 0.0;
       psi_ = 0.0;
       last_support_ = support;
@@ -181,7 +194,7 @@ class CrawlFeedback {
       const bool stance = (support & kBits[i]) != 0;
       const Eigen::Vector3d planned = *cmd[i];
       const Eigen::Vector3d hold = held(i, planned_command);
-      const double hold_heading = planned_command.arm1.heading + heading_offset_ + psi_;
+      const double hold_heading = planned_command.arm1.heading + turn(heading_offset_ + psi_);
       if (!stance && !ct.swinging) {  // lift-off: the estimate frozen for the swing, its end searched once
         ct.swinging = true;
         ct.t0 = tp;
@@ -192,12 +205,12 @@ class CrawlFeedback {
         for (std::size_t j = k1; j < keys_.size() && (keys_[j].support & kBits[i]) == 0; ++j) ct.t1 = keys_[j].t;
       }
       if (ct.swinging) {
-        const Eigen::Vector3d aim = aimed(r_plan, t_plan, ct.r_est, ct.p_est, planned);
+        const Eigen::Vector3d aim = bounded(planned, aimed(r_plan, t_plan, ct.r_est, ct.p_est, planned));
         const double span = kLiftShare * std::max(ct.t1 - ct.t0, 1e-6);
         const double u = std::clamp((tp - ct.t0) / span, 0.0, 1.0), w = u * u * (3.0 - 2.0 * u);
         *cmd[i] = (1.0 - w) * hold + w * aim;
         if (i == 0) {
-          const double aim_heading = planned_command.arm1.heading + wrap(plan.yaw - ct.yaw_est);
+          const double aim_heading = planned_command.arm1.heading + turn(wrap(plan.yaw - ct.yaw_est));
           c.arm1.heading = (1.0 - w) * hold_heading + w * aim_heading;
         }
         if (stance) {  // touch-down (D is 0 here: the support changed): its offset held from here on
@@ -227,6 +240,14 @@ class CrawlFeedback {
     c.x() += miss / std::max(r_est(0, 0), 0.5);
     return c;
   }
+  //! `x` moved towards `plan` onto the ball of radius kMaxTotal about it (file comment, the total bound).
+  [[nodiscard]] static Eigen::Vector3d bounded(const Eigen::Vector3d& plan, const Eigen::Vector3d& x) noexcept {
+    const Eigen::Vector3d e = x - plan;
+    const double n = e.norm();
+    return n <= kMaxTotal ? x : Eigen::Vector3d(plan + e * (kMaxTotal / n));
+  }
+  //! A heading offset clamped to +-kMaxTotalTurn, rad.
+  [[nodiscard]] static double turn(double a) noexcept { return std::clamp(a, -kMaxTotalTurn, kMaxTotalTurn); }
   //! The torso's yaw of a rotation, rad.
   [[nodiscard]] static double yaw_of(const Eigen::Matrix3d& r) noexcept { return std::atan2(r(1, 0), r(0, 0)); }
   [[nodiscard]] static double wrap(double a) noexcept { return std::remainder(a, 2.0 * 3.14159265358979323846); }
@@ -280,7 +301,7 @@ class CrawlFeedback {
       out.y() = wheel.y() + s * r.x() + c * r.y();
     }
     out.x() += d_;
-    return out;
+    return bounded(i == 0 ? plan.arm1.position : i == 1 ? plan.arm2 : plan.arm3, out);
   }
 
   //! D's integrator (file comment): the error of the (filtered) plan against the estimate along the
@@ -387,7 +408,8 @@ class CrawlFeedback {
     }
     if (plan_ok[0]) {
       const auto& sign = body_.arm1.axis_sign;
-      c.wheel_angle -= sign[0] * (q_[0][0] - q_plan1[0]) + sign[1] * (q_[0][1] - q_plan1[1]);
+      const double roll = kMaxTotal / body_.arm1.wheel_radius;  // the turn that rolls the wheel kMaxTotal
+      c.wheel_angle -= std::clamp(sign[0] * (q_[0][0] - q_plan1[0]) + sign[1] * (q_[0][1] - q_plan1[1]), -roll, roll);
     }
     const bool held_back = stance < 1.0;
     if (held_back) ++guarded_;

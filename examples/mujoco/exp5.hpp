@@ -135,7 +135,7 @@ class BlockCrawl {
     const bool found = cross_from(c, target, search);
     if (!found && top) {
       c.fail("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m: " + search.why,
-             c.p_.torso_x());
+             std::numeric_limits<double>::quiet_NaN());  // the torso's x here is the backtracked start's
     }
     return found;
   }
@@ -515,6 +515,10 @@ class BlockCrawl {
   static constexpr int kOptions = 3;              ///< wheel landings and shifts tried per cycle
   static constexpr double kOptionStep = 0.02;     ///< m, between two options
   static constexpr double kSlant = 0.03;          ///< m, a slanted lift's way forward (lift_clear())
+  //! Of the joints' velocity and acceleration limits, what a swing's planned commands use at most
+  //! (segment_time()): the rest is left to the feedback's aim (crawl_feedback.hpp) and the torso's moves.
+  static constexpr double kRateShare = 0.5;
+  static constexpr int kRateSamples = 32;  ///< segment_time()'s IK points along a move
 
  private:
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
@@ -572,11 +576,74 @@ class BlockCrawl {
     }
     return {};
   }
-  //! The swing of swing_path() in `duration` (0.2 up, 0.5 across, 0.3 down).
+  //! The shortest time (s) in which contact `which` of `st` goes straight from `a` to `b`, at rest at
+  //! both ends (the sampler's segment between two keyframes at which the contact is still: its monotone
+  //! tangents are 0 there, so the segment is the smoothstep s(u) = 3 u^2 - 2 u^3 of u = t / h along the
+  //! line), with the joint commands of Arms 1-3 within kRateShare of their velocity and acceleration
+  //! limits. With q(s) the IK along the line, theta(t) = q(s(u)), so theta' = q'(s) s'(u) / h and
+  //! theta'' = (q''(s) s'(u)^2 + q'(s) s''(u)) / h^2: for V and A, the largest |q' s'| and
+  //! |q'' s'^2 + q' s''| over the segment (q' and q'' by central differences on kRateSamples + 1
+  //! points, u = 1/2 - sin(asin(1 - 2 s) / 3), the inverse of the smoothstep),
+  //! h = max over the joints of V / (kRateShare vmax) and sqrt(A / (kRateShare amax)). A foot's moves
+  //! each start and end at a hold; the wheel's follow one another (lift, across, down), where the
+  //! tangents are not 0 and the bound is approximate, within the margin kRateShare leaves (the test
+  //! BlockLayout.Exp5CommandsStayWithinTheJointRates checks the sampled commands against the limits).
+  [[nodiscard]] double segment_time(const State& st, int which, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b) const {
+    std::array<Eigen::Matrix<double, 9, 1>, kRateSamples + 1> q;
+    State s = st;
+    Eigen::Vector3d& p = which == 1 ? s.wheel_contact : which == 2 ? s.foot2 : s.foot3;
+    for (int i = 0; i <= kRateSamples; ++i) {
+      p = a + (b - a) * (static_cast<double>(i) / kRateSamples);
+      kinematics::GroundContacts<double> c = s.contacts();
+      c.foot2.z() += Planner::kFootRadius;  // the runner's command (reachable())
+      c.foot3.z() += Planner::kFootRadius;
+      q[static_cast<std::size_t>(i)] = body_.torso_ik(s.pose, c, motion::nominal_joints()).q.head<9>();
+    }
+    const double ds = 1.0 / kRateSamples;
+    double h = 0.0;
+    for (int i = 0; i <= kRateSamples; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const std::size_t lo = i == 0 ? k : k - 1, hi = i == kRateSamples ? k : k + 1;
+      const Eigen::Matrix<double, 9, 1> d1 = (q[hi] - q[lo]) / (static_cast<double>(hi - lo) * ds);
+      const Eigen::Matrix<double, 9, 1> d2 =
+          lo < k && k < hi ? Eigen::Matrix<double, 9, 1>((q[hi] - 2.0 * q[k] + q[lo]) / (ds * ds))
+                           : Eigen::Matrix<double, 9, 1>::Zero();  // s' = 0 at the ends
+      const double sv = static_cast<double>(i) * ds;
+      const double u = 0.5 - std::sin(std::asin(std::clamp(1.0 - 2.0 * sv, -1.0, 1.0)) / 3.0);
+      const double s1 = 6.0 * u * (1.0 - u), s2 = 6.0 - 12.0 * u;
+      for (std::size_t j = 0; j < 9; ++j) {
+        const JointLimits<double>& l = robot::kArmsJoints[j].limits;
+        const auto jj = static_cast<Eigen::Index>(j);
+        const double v = std::fabs(d1[jj] * s1), acc = std::fabs(d2[jj] * s1 * s1 + d1[jj] * s2);
+        h = std::max({h, v / (kRateShare * l.velocity_max), std::sqrt(acc / (kRateShare * l.acceleration_max))});
+      }
+    }
+    return h;
+  }
+  //! The swing of swing_path() in `duration` (the wheel: 0.2 up, 0.5 across, 0.3 down; a foot: 0.2 up
+  //! and held there, then 0.24 slanted to the top over the landing, 0.32 there, 0.24 down), lengthened,
+  //! all its keyframes in proportion, until every one of its moves takes at least segment_time(): the
+  //! joint commands within kRateShare of their limits, so the paper's trajectory modification, which
+  //! passes commands inside the limits unchanged, follows them (docs/simulation.md, "exp5's results").
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
     const State& st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
+    const Eigen::Vector3d slanted(land.x(), lift.y(), w.top);  // a foot's top before it turns to land.y
+    const auto need = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double share) {
+      duration = std::max(duration, segment_time(st, which, from, to) / share);
+    };
+    if (which == 1) {
+      need(a, lift, 0.2);
+      need(lift, over, 0.5);
+      need(over, land, 0.3);
+    } else {
+      need(a, lift, 0.2 * 0.3);
+      need(lift, slanted, 0.8 * 0.3);
+      need(slanted, over, 0.8 * 0.4);
+      need(over, land, 0.8 * 0.3);
+    }
     if (which == 1) {
       p_.wheel_to(lift, 0.2 * duration);
       p_.wheel_to(over, 0.5 * duration);
@@ -588,9 +655,10 @@ class BlockCrawl {
     p_.swing(which, lift, 0.2 * duration, 0.0);
     p_.swing(which, land, 0.8 * duration, w.top - std::max(lift.z(), land.z()), land.x() - lift.x());
   }
+  //! Marks the plan failed with `what`, followed by the torso's x (m) unless x is NaN.
   bool fail(const std::string& what, double x) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), " (torso at x = %.3f m)", x);
+    char buf[64] = "";
+    if (!std::isnan(x)) std::snprintf(buf, sizeof(buf), " (torso at x = %.3f m)", x);
     message_ = what + buf;
     ok_ = false;
     return false;

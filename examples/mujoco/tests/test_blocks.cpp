@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <utility>
@@ -264,3 +266,82 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
 }
 
 }  // namespace
+
+TEST(BlockLayout, Exp5CommandsStayWithinTheJointRates) {
+  // The planned commands (the sampler's, the feet raised by their radius as the runner commands them)
+  // through the controller's own IK (RobotTrajectory in the paper's trajectory mode) stay within every
+  // joint's velocity and acceleration limits, by finite differences of the IK's joint commands at the
+  // trajectory period T: the condition under which the paper's step 1 passes a command unchanged. A
+  // foot's swing planned in its nominal 0.6 s moved its knee at up to 380 rad/s^2 (the limit 200), and
+  // the paper's mode overshot each by up to 0.3 rad and rang. Random fields over the stated ranges.
+  std::mt19937_64 pick(arms::test::kSeed + 811);
+  for (int trial = 0; trial < 2; ++trial) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp5";
+    o.block_seed = static_cast<std::int64_t>(pick() >> 1);
+    o.block_height_mm = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
+    arms::mujoco::Experiment e;
+    std::string error;
+    ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error))
+        << "seed " << o.block_seed << " H " << o.block_height_mm << ": " << error;
+    arms::robot::RobotParameters<double> p = arms::robot::arms_robot<double>();
+    for (auto& j : p.joints) j.mode = arms::TrajectoryMode::kPaper;
+    const Eigen::Matrix<double, arms::kinematics::kArmJointCount, 1> q0 = arms::motion::nominal_joints();
+    std::array<double, arms::robot::kJointCount> start{};
+    for (std::size_t j = 0; j < arms::kinematics::kArmJointCount; ++j) start[j] = q0[static_cast<Eigen::Index>(j)];
+    arms::robot::RobotTrajectory<double> traj(p, start);
+    ASSERT_TRUE(traj.config().ok());
+    arms::motion::SamplerOptions so;
+    so.initial_wheel_angle = 0.0;
+    arms::motion::Samplerd sampler(e.scenario, so);
+    const double T = p.trajectory_period();
+    const long n = static_cast<long>((e.scenario.end_time() - e.scenario.start_time()) / T);
+    std::array<double, 9> prev{}, prev_v{}, worst_a{};
+    for (long k = 0; k < n; ++k) {
+      arms::robot::RobotCommand<double> c = sampler.sample(e.scenario.start_time() + static_cast<double>(k) * T).command;
+      c.arm2.z() += e.model.foot_radius;
+      c.arm3.z() += e.model.foot_radius;
+      (void)traj.step(c);
+      for (std::size_t j = 0; j < 9; ++j) {
+        const double q = traj.joint_command()[j];
+        const arms::JointLimits<double>& l = arms::robot::kArmsJoints[j].limits;
+        if (k >= 1) {
+          const double v = (q - prev[j]) / T;
+          ASSERT_LE(std::fabs(v), l.velocity_max) << "joint " << j << " at " << static_cast<double>(k) * T << " s";
+          if (k >= 2) {
+            const double a = (v - prev_v[j]) / T;
+            worst_a[j] = std::max(worst_a[j], std::fabs(a));
+            ASSERT_LE(std::fabs(a), l.acceleration_max)
+                << "joint " << j << " at " << static_cast<double>(k) * T << " s, seed " << o.block_seed << " H " << o.block_height_mm;
+          }
+          prev_v[j] = v;
+        }
+        prev[j] = q;
+      }
+    }
+    for (std::size_t j = 0; j < 9; ++j) std::printf("%.0f ", worst_a[j]);
+    std::printf("rad/s^2: the largest |acceleration| of each joint's command, seed %lld\n",
+                static_cast<long long>(o.block_seed));
+  }
+}
+
+TEST(BlockLayout, Exp5NoWayMessageStatesTheFarthestTorsoX) {
+  // A search cut short (its cycle budget spent) fails with the farthest torso x it reached, not with the
+  // x it backtracked to (the start's, 0.000 m here): the message once ended with "(torso at x = 0.000 m)".
+  using arms::mujoco::detail::BlockCrawl;
+  const arms::motion::Stance stance;
+  const Blocks field = make_blocks(1, 0.05, stance.wheel_x + 0.06 + 0.02);
+  for (const int budget : {2, 3}) {
+    BlockCrawl crawl(field, stance);
+    const double start = crawl.planner().torso_x();
+    BlockCrawl::Search search;
+    search.budget = budget;
+    ASSERT_FALSE(BlockCrawl::cross(crawl, field.x_end() + 0.21, search));
+    EXPECT_GT(search.farthest, start + 0.02);
+    const std::string& m = crawl.message();
+    EXPECT_EQ(m.rfind("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m", 0), 0u) << m;
+    char at_start[64];
+    std::snprintf(at_start, sizeof(at_start), "(torso at x = %.3f m)", start);
+    EXPECT_EQ(m.find(at_start), std::string::npos) << m;
+  }
+}

@@ -284,3 +284,65 @@ TEST(CrawlFeedback, ReachGuardKeepsEveryArmOffItsLimits) {
 }
 
 }  // namespace
+
+namespace {
+
+// The total bound (crawl_feedback.hpp): a torso that has lost its plan (still, 0.1-0.4 m behind or ahead
+// of it and turned by up to 0.6 rad, the estimate's noise on) through 8 cycles of the crawl's phases
+// (the passive wheels off, down, a foot's swing, the wheel's swing): at every period each contact's output
+// command is within kMaxTotal of the plan's, the wheel's heading within kMaxTotalTurn and its angle within
+// kMaxTotal / r. Without the bound the folded corrections add up phase after phase (4 cm per push) and
+// the aim follows the whole error: the trials with the reach guard off must reach the bound (else the
+// test could not fail); with the guard on, the guard's own pull towards the plan is also checked.
+TEST(CrawlFeedback, CorrectionsStayWithinTheTotalBoundWhenThePlanIsLost) {
+  std::mt19937_64 rng(2027);
+  const std::uint8_t raised = arms::mujoco::kWheel | arms::mujoco::kFoot2 | arms::mujoco::kFoot3;
+  const std::uint8_t all = arms::mujoco::kAll;
+  const double r = arms::robot::arms_whole_body<double>().arm1.wheel_radius;
+  for (int trial = 0; trial < 6; ++trial) {
+    Pose p = random_pose(rng);
+    std::vector<CrawlFeedback::Key> keys{{0.0, p, all}};
+    double t = 0.0;
+    for (int cycle = 0; cycle < 8; ++cycle) {
+      const auto key = [&](double dt, std::uint8_t support) { keys.push_back({t += dt, p, support}); };
+      key(0.3, all);
+      p.x += 0.1 * std::cos(p.yaw), p.y += 0.1 * std::sin(p.yaw);
+      key(1.0, raised);  // the push: the passive wheels off
+      key(0.3, all);
+      key(0.6, static_cast<std::uint8_t>(all & ~arms::mujoco::kFoot3));  // foot 3 swings
+      key(0.2, all);
+      key(0.9, static_cast<std::uint8_t>(all & ~arms::mujoco::kWheel));  // the wheel swings
+    }
+    CrawlFeedback fb(keys, kLeadIn);
+    fb.seed(static_cast<std::uint64_t>(trial) + 11);
+    fb.guard_reach = trial % 2 == 1;
+    Pose truth = keys.front().pose;
+    const double back = (trial % 3 == 0 ? 1.0 : -1.0) * uniform(rng, 0.1, 0.4);
+    truth.x -= back * std::cos(truth.yaw), truth.y -= back * std::sin(truth.yaw);
+    truth.yaw += uniform(rng, -0.6, 0.6);
+    const Eigen::Isometry3d t_true = transform(truth);
+    arms::robot::RobotCommand<double> planned;
+    planned.arm1.position = Eigen::Vector3d(0.42, 0.0, -0.19);
+    planned.arm1.heading = 0.0;
+    planned.arm2 = Eigen::Vector3d(0.12, -0.2, -0.23);
+    planned.arm3 = Eigen::Vector3d(0.12, 0.2, -0.23);
+    double worst = 0.0;
+    for (double tp = 0.0; tp <= t + 0.5; tp += kDt) {
+      arms::robot::RobotCommand<double> c = planned;
+      c.wheel_angle = 0.25 * tp;  // any planned wheel angle
+      fb.update(tp + kLeadIn, t_true.translation(), Eigen::Quaterniond(t_true.linear()), c);
+      for (int i = 0; i < 3; ++i) {
+        const double e = (point(c, i) - point(planned, i)).norm();
+        worst = std::max(worst, e);
+        ASSERT_LE(e, CrawlFeedback::kMaxTotal + 1e-12) << "trial " << trial << " contact " << i << " at " << tp;
+      }
+      ASSERT_LE(std::fabs(c.arm1.heading - planned.arm1.heading), CrawlFeedback::kMaxTotalTurn + 1e-12);
+      ASSERT_LE(std::fabs(c.wheel_angle - 0.25 * tp), CrawlFeedback::kMaxTotal / r + 1e-9) << "trial " << trial;
+    }
+    if (!fb.guard_reach) {
+      EXPECT_GT(worst, CrawlFeedback::kMaxTotal - 1e-9) << "trial " << trial;
+    }
+  }
+}
+
+}  // namespace
