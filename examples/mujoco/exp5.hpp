@@ -21,6 +21,9 @@
 //!      the passive wheels down on a flat spot.
 //! After 2 and 4 the torso pitches about the axle to the terrain's line between the passive wheels'
 //! contact and the wheel's (settled()), so Arm 1 stays near its nominal posture on any block.
+//! Every straight move of a swing takes at least the time that keeps the joints' commands within half
+//! their velocity and acceleration limits (swing(), segment_time()): the paper's trajectory mode passes
+//! such commands unchanged; a foot's forward move planned faster overshot there and rang.
 //! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
 //! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
 //! way), at the commanded points and at the feet raised by their radius as the runner commands them,
@@ -519,6 +522,7 @@ class BlockCrawl {
   //! (segment_time()): the rest is left to the feedback's aim (crawl_feedback.hpp) and the torso's moves.
   static constexpr double kRateShare = 0.5;
   static constexpr int kRateSamples = 32;  ///< segment_time()'s IK points along a move
+  static constexpr double kOverHold = 0.1;  ///< s, a foot held over its landing before it goes down
 
  private:
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
@@ -621,39 +625,34 @@ class BlockCrawl {
     }
     return h;
   }
-  //! The swing of swing_path() in `duration` (the wheel: 0.2 up, 0.5 across, 0.3 down; a foot: 0.2 up
-  //! and held there, then 0.24 slanted to the top over the landing, 0.32 there, 0.24 down), lengthened,
-  //! all its keyframes in proportion, until every one of its moves takes at least segment_time(): the
-  //! joint commands within kRateShare of their limits, so the paper's trajectory modification, which
-  //! passes commands inside the limits unchanged, follows them (docs/simulation.md, "exp5's results").
+  //! The swing of swing_path(), nominally in `duration`: the wheel 0.2 of it up, 0.5 across, 0.3 down; a
+  //! foot 0.06 up and held there to 0.2, 0.24 slanted to the top over the landing, held there kOverHold,
+  //! 0.24 down. Each move takes at least segment_time(): the joint commands within kRateShare of their
+  //! limits, so that the paper's trajectory modification, which passes commands inside the limits
+  //! unchanged, follows them (docs/simulation.md, "exp5's results"). The lift (with its hold) takes at
+  //! least a quarter of the rest, so that the feedback's aim is blended in before the contact moves on
+  //! (crawl_feedback.hpp: over the swing's first kLiftShare = 0.2).
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
-    const State& st = p_.state();
+    const State st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
-    const Eigen::Vector3d slanted(land.x(), lift.y(), w.top);  // a foot's top before it turns to land.y
-    const auto need = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double share) {
-      duration = std::max(duration, segment_time(st, which, from, to) / share);
+    const auto time = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double share) {
+      return std::max(share * duration, segment_time(st, which, from, to));
     };
     if (which == 1) {
-      need(a, lift, 0.2);
-      need(lift, over, 0.5);
-      need(over, land, 0.3);
-    } else {
-      need(a, lift, 0.2 * 0.3);
-      need(lift, slanted, 0.8 * 0.3);
-      need(slanted, over, 0.8 * 0.4);
-      need(over, land, 0.8 * 0.3);
-    }
-    if (which == 1) {
-      p_.wheel_to(lift, 0.2 * duration);
-      p_.wheel_to(over, 0.5 * duration);
-      p_.wheel_to(land, 0.3 * duration);
+      const double across = time(lift, over, 0.5), down = time(over, land, 0.3);
+      p_.wheel_to(lift, std::max(time(a, lift, 0.2), 0.25 * (across + down)));
+      p_.wheel_to(over, across);
+      p_.wheel_to(land, down);
       return;
     }
-    // Planner::swing() with no clearance holds the foot at the lift (its three keyframes there), then
-    // with lift_dx to the landing's x goes slanted to the top over the landing and down onto it.
-    p_.swing(which, lift, 0.2 * duration, 0.0);
-    p_.swing(which, land, 0.8 * duration, w.top - std::max(lift.z(), land.z()), land.x() - lift.x());
+    const double up = time(a, lift, 0.06), across = time(lift, over, 0.24), down = time(over, land, 0.24);
+    const double hold = std::max(0.2 * duration, 0.25 * (across + kOverHold + down)) - up;
+    p_.foot_to(which, lift, up);
+    if (hold > 1e-6) p_.foot_to(which, lift, hold);
+    p_.foot_to(which, over, across);
+    p_.foot_to(which, over, kOverHold);
+    p_.foot_to(which, land, down);
   }
   //! Marks the plan failed with `what`, followed by the torso's x (m) unless x is NaN.
   bool fail(const std::string& what, double x) {

@@ -259,6 +259,16 @@ class BasicTerrainPlanner {
     add(t_ + 0.3 * duration, mask);
     if (which == 1) wheel_dx_ = st_.wheel_contact.x() - st_.pose.x;
   }
+  //! Moves foot 2 or 3 through the air straight to the ground-frame point `to` in `duration` (one
+  //! keyframe; `to` its present point: held there), the torso still; the others support it as in swing().
+  void foot_to(int which, const Eigen::Vector3d& to, double duration) {
+    Eigen::Vector3d& p = which == 2 ? st_.foot2 : st_.foot3;
+    const std::uint8_t mask =
+        static_cast<std::uint8_t>(kAll & ~(which == 2 ? kFoot2 : kFoot3) & ~(raised_ ? kPassive : 0));
+    st_.wheel_rate = 0.0;
+    p = to;
+    add(t_ + duration, mask);
+  }
   //! Rolls the wheel by dx along x (smoothstep in `duration`), the torso and the feet still: Arm 1
   //! stretches or folds as its wheel rolls.
   void roll_wheel(double dx, double duration) {

@@ -296,7 +296,7 @@ TEST(BlockLayout, Exp5CommandsStayWithinTheJointRates) {
     arms::motion::Samplerd sampler(e.scenario, so);
     const double T = p.trajectory_period();
     const long n = static_cast<long>((e.scenario.end_time() - e.scenario.start_time()) / T);
-    std::array<double, 9> prev{}, prev_v{}, worst_a{};
+    std::array<double, 9> prev{}, prev_v{}, worst_a{}, worst_t{};
     for (long k = 0; k < n; ++k) {
       arms::robot::RobotCommand<double> c = sampler.sample(e.scenario.start_time() + static_cast<double>(k) * T).command;
       c.arm2.z() += e.model.foot_radius;
@@ -310,7 +310,7 @@ TEST(BlockLayout, Exp5CommandsStayWithinTheJointRates) {
           ASSERT_LE(std::fabs(v), l.velocity_max) << "joint " << j << " at " << static_cast<double>(k) * T << " s";
           if (k >= 2) {
             const double a = (v - prev_v[j]) / T;
-            worst_a[j] = std::max(worst_a[j], std::fabs(a));
+            if (std::fabs(a) > worst_a[j]) worst_a[j] = std::fabs(a), worst_t[j] = static_cast<double>(k) * T;
             ASSERT_LE(std::fabs(a), l.acceleration_max)
                 << "joint " << j << " at " << static_cast<double>(k) * T << " s, seed " << o.block_seed << " H " << o.block_height_mm;
           }
@@ -319,7 +319,7 @@ TEST(BlockLayout, Exp5CommandsStayWithinTheJointRates) {
         prev[j] = q;
       }
     }
-    for (std::size_t j = 0; j < 9; ++j) std::printf("%.0f ", worst_a[j]);
+    for (std::size_t j = 0; j < 9; ++j) std::printf("%.0f (%.2f s) ", worst_a[j], worst_t[j]);
     std::printf("rad/s^2: the largest |acceleration| of each joint's command, seed %lld\n",
                 static_cast<long long>(o.block_seed));
   }
