@@ -591,7 +591,7 @@ class BlockCrawl {
   //! h = max over the joints of V / (kRateShare vmax) and sqrt(A / (kRateShare amax)). A foot's moves
   //! each start and end at a hold; the wheel's follow one another (lift, across, down), where the
   //! tangents are not 0 and the bound is approximate, within the margin kRateShare leaves (the test
-  //! BlockLayout.Exp5CommandsStayWithinTheJointRates checks the sampled commands against the limits).
+  //! BlockLayout.Exp5SwingCommandsStayWithinTheJointRates checks the sampled commands against the limits).
   [[nodiscard]] double segment_time(const State& st, int which, const Eigen::Vector3d& a,
                                     const Eigen::Vector3d& b) const {
     std::array<Eigen::Matrix<double, 9, 1>, kRateSamples + 1> q;
