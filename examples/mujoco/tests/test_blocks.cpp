@@ -281,7 +281,12 @@ TEST(BlockLayout, Exp5SwingCommandsStayWithinTheJointRates) {
   using arms::mujoco::detail::BlockCrawl;
   const arms::motion::Stance stance;
   std::mt19937_64 pick(arms::test::kSeed + 811);
-  for (int trial = 0; trial < 3; ++trial) {
+#ifdef ARMS_SANITIZED_BUILD
+  const int trials = 1;  // the sanitizers look for memory and undefined-behaviour faults, not more plans
+#else
+  const int trials = 3;
+#endif
+  for (int trial = 0; trial < trials; ++trial) {
     const auto seed = static_cast<std::uint64_t>(pick() >> 1);
     const double h = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
     const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
