@@ -636,17 +636,18 @@ class BlockCrawl {
     const State st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
-    const auto time = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double share) {
+    const auto move_time = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double share) {
       return std::max(share * duration, segment_time(st, which, from, to));
     };
     if (which == 1) {
-      const double across = time(lift, over, 0.5), down = time(over, land, 0.3);
-      p_.wheel_to(lift, std::max(time(a, lift, 0.2), 0.25 * (across + down)));
+      const double across = move_time(lift, over, 0.5), down = move_time(over, land, 0.3);
+      p_.wheel_to(lift, std::max(move_time(a, lift, 0.2), 0.25 * (across + down)));
       p_.wheel_to(over, across);
       p_.wheel_to(land, down);
       return;
     }
-    const double up = time(a, lift, 0.06), across = time(lift, over, 0.24), down = time(over, land, 0.24);
+    const double up = move_time(a, lift, 0.06), across = move_time(lift, over, 0.24),
+                 down = move_time(over, land, 0.24);
     const double hold = std::max(0.2 * duration, 0.25 * (across + kOverHold + down)) - up;
     p_.foot_to(which, lift, up);
     if (hold > 1e-6) p_.foot_to(which, lift, hold);

@@ -344,7 +344,8 @@ TEST(BlockLayout, Exp5SwingCommandsStayWithinTheJointRates) {
           if (k >= 2 && check) {
             const double a = (v - prev_v[j]) / T;
             worst_a[j] = std::max(worst_a[j], std::fabs(a));
-            ASSERT_LE(std::fabs(a), l.acceleration_max) << "joint " << j << " at " << tp << " s, seed " << seed << " H " << h;
+            ASSERT_LE(std::fabs(a), l.acceleration_max)
+                << "joint " << j << " at " << tp << " s, seed " << seed << " H " << h;
           }
           prev_v[j] = v;
         }
@@ -372,7 +373,8 @@ TEST(BlockLayout, Exp5NoWayMessageStatesTheFarthestTorsoX) {
     ASSERT_FALSE(BlockCrawl::cross(crawl, field.x_end() + 0.21, search));
     EXPECT_GT(search.farthest, start + 0.02);
     const std::string& m = crawl.message();
-    EXPECT_EQ(m.rfind("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m", 0), 0u) << m;
+    EXPECT_EQ(m.rfind("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m", 0), 0u)
+        << m;
     char at_start[64];
     std::snprintf(at_start, sizeof(at_start), "(torso at x = %.3f m)", start);
     EXPECT_EQ(m.find(at_start), std::string::npos) << m;
