@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <utility>
@@ -264,3 +266,117 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
 }
 
 }  // namespace
+
+TEST(BlockLayout, Exp5SwingCommandsStayWithinTheJointRates) {
+  // While a contact swings (from its lift to its set-down, its support bit clear in the plan's keyframe
+  // table), the planned commands (the sampler's, the feet raised by their radius as the runner commands
+  // them) through the controller's own IK (RobotTrajectory in the paper's trajectory mode) stay within
+  // every joint's velocity and acceleration limits, by finite differences of the IK's joint commands at
+  // the trajectory period T: the condition under which the paper's step 1 passes a command unchanged. A
+  // foot's swing planned in its nominal 0.6 s moved its knee at up to 380 rad/s^2 (the limit 200), and
+  // the paper's mode overshot each by up to 0.3 rad and rang. Random fields over the stated ranges,
+  // planned as build_exp5 plans them. (Outside the swings a push can start with Arm 1 near its full
+  // stretch, where a 0.1 mm kink of its IK's elbow angle reads as 300 rad/s^2 for one sample: not
+  // checked here.)
+  using arms::mujoco::detail::BlockCrawl;
+  const arms::motion::Stance stance;
+  std::mt19937_64 pick(arms::test::kSeed + 811);
+#ifdef ARMS_SANITIZED_BUILD
+  const int trials = 1;  // the sanitizers look for memory and undefined-behaviour faults, not more plans
+#else
+  const int trials = 3;
+#endif
+  for (int trial = 0; trial < trials; ++trial) {
+    const auto seed = static_cast<std::uint64_t>(pick() >> 1);
+    const double h = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);
+    const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
+    BlockCrawl crawl(field, stance);
+    bool found = false;
+    for (int pass = 0; pass < 4 && !found; ++pass) {  // build_exp5's searches
+      crawl = BlockCrawl(field, stance);
+      BlockCrawl::Search search;
+      search.slanted = pass >= 2;
+      found = BlockCrawl::cross(crawl, field.x_end() + (pass % 2 == 0 ? 0.21 : 0.05), search);
+    }
+    ASSERT_TRUE(found) << "seed " << seed << " H " << h << ": " << crawl.message();
+    arms::mujoco::Experiment e;
+    std::string error;
+    double margin = 0.0;
+    ASSERT_TRUE(arms::mujoco::finish_terrain_plan(crawl.planner(), "exp5", stance, field.mjcf(1.0), e, margin, error))
+        << error;
+    const auto& keys = crawl.planner().keys();
+    arms::robot::RobotParameters<double> p = arms::robot::arms_robot<double>();
+    for (auto& j : p.joints) j.mode = arms::TrajectoryMode::kPaper;
+    const Eigen::Matrix<double, arms::kinematics::kArmJointCount, 1> q0 = arms::motion::nominal_joints();
+    std::array<double, arms::robot::kJointCount> start{};
+    for (std::size_t j = 0; j < arms::kinematics::kArmJointCount; ++j) start[j] = q0[static_cast<Eigen::Index>(j)];
+    arms::robot::RobotTrajectory<double> traj(p, start);
+    ASSERT_TRUE(traj.config().ok());
+    arms::motion::SamplerOptions so;
+    so.initial_wheel_angle = 0.0;
+    arms::motion::Samplerd sampler(e.scenario, so);
+    const double T = p.trajectory_period();
+    const long n = static_cast<long>((e.scenario.end_time() - e.scenario.start_time()) / T);
+    const std::uint8_t contacts = arms::mujoco::kWheel | arms::mujoco::kFoot2 | arms::mujoco::kFoot3;
+    std::array<double, 9> prev{}, prev_v{}, worst_a{};
+    std::size_t key = 0;
+    bool swung[3] = {false, false, false};  // the segments of samples k, k - 1, k - 2
+    long checked = 0;
+    for (long k = 0; k < n; ++k) {
+      const double tp = static_cast<double>(k) * T;
+      while (key + 1 < keys.size() && keys[key].t < tp) ++key;
+      swung[2] = swung[1], swung[1] = swung[0];
+      swung[0] = k > 0 && (keys[key].support & contacts) != contacts;
+      arms::robot::RobotCommand<double> c = sampler.sample(e.scenario.start_time() + tp).command;
+      c.arm2.z() += e.model.foot_radius;
+      c.arm3.z() += e.model.foot_radius;
+      (void)traj.step(c);
+      const bool check = swung[0] || swung[1] || swung[2];
+      checked += check ? 1 : 0;
+      for (std::size_t j = 0; j < 9; ++j) {
+        const double q = traj.joint_command()[j];
+        const arms::JointLimits<double>& l = arms::robot::kArmsJoints[j].limits;
+        if (k >= 1) {
+          const double v = (q - prev[j]) / T;
+          if (check) {
+            ASSERT_LE(std::fabs(v), l.velocity_max) << "joint " << j << " at " << tp << " s";
+          }
+          if (k >= 2 && check) {
+            const double a = (v - prev_v[j]) / T;
+            worst_a[j] = std::max(worst_a[j], std::fabs(a));
+            ASSERT_LE(std::fabs(a), l.acceleration_max)
+                << "joint " << j << " at " << tp << " s, seed " << seed << " H " << h;
+          }
+          prev_v[j] = v;
+        }
+        prev[j] = q;
+      }
+    }
+    EXPECT_GT(checked, n / 5);  // the swings are a good share of the crawl
+    for (std::size_t j = 0; j < 9; ++j) std::printf("%.0f ", worst_a[j]);
+    std::printf("rad/s^2: the largest |acceleration| of each joint's command in the swings, seed %llu\n",
+                static_cast<unsigned long long>(seed));
+  }
+}
+
+TEST(BlockLayout, Exp5NoWayMessageStatesTheFarthestTorsoX) {
+  // A search cut short (its cycle budget spent) fails with the farthest torso x it reached, not with the
+  // x it backtracked to (the start's, 0.000 m here): the message once ended with "(torso at x = 0.000 m)".
+  using arms::mujoco::detail::BlockCrawl;
+  const arms::motion::Stance stance;
+  const Blocks field = make_blocks(1, 0.05, stance.wheel_x + 0.06 + 0.02);
+  for (const int budget : {2, 3}) {
+    BlockCrawl crawl(field, stance);
+    const double start = crawl.planner().torso_x();
+    BlockCrawl::Search search;
+    search.budget = budget;
+    ASSERT_FALSE(BlockCrawl::cross(crawl, field.x_end() + 0.21, search));
+    EXPECT_GT(search.farthest, start + 0.02);
+    const std::string& m = crawl.message();
+    EXPECT_EQ(m.rfind("no way across found, the farthest torso x " + std::to_string(search.farthest) + " m", 0), 0u)
+        << m;
+    char at_start[64];
+    std::snprintf(at_start, sizeof(at_start), "(torso at x = %.3f m)", start);
+    EXPECT_EQ(m.find(at_start), std::string::npos) << m;
+  }
+}
