@@ -114,7 +114,11 @@ class BlockCrawl {
         const double q = r.q[static_cast<Eigen::Index>(j)];
         if (q < s.limits.angle_min + kMargin || q > s.limits.angle_max - kMargin) return false;
       }
-      if (std::fabs(r.q[2]) > 1.0 || r.q[5] < 0.2 || r.q[8] < 0.2) return false;  // the nominal branches
+      // The nominal branches: Arm 1's elbow (theta12 > 0; the other branch mirrors it to theta12 < 0) and
+      // steering (theta13 near 0), the knees bent the nominal way. Without the elbow's, a push's end on
+      // Arm 1's other elbow branch was accepted (theta12 -1.69 rad, inside its limits) while the push
+      // itself, sampled as the controller's IK follows it from branch 0, ran theta12 into its limit.
+      if (r.q[1] < 0.2 || std::fabs(r.q[2]) > 1.0 || r.q[5] < 0.2 || r.q[8] < 0.2) return false;
     }
     return true;
   }

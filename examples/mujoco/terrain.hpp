@@ -51,6 +51,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -502,6 +503,45 @@ class BasicTerrainPlanner {
       }
     }
     return {worst, when};
+  }
+
+  //! The smallest distance (rad) of Arms 1-3's planned joints from their angle limits over the scenario,
+  //! every dt, which joint (0-8) and when (s): the sampled commands (what the controller's IK is given)
+  //! through each arm's IK from the nominal joints, each sample's IK from the previous sample's answer,
+  //! as the controller runs it. margin -1, joint -1 when a sample's IK is not kOk or an arm's branch
+  //! differs from its branch at the start (then `when` is that sample's time).
+  struct JointMargin {
+    double margin = std::numeric_limits<double>::infinity(), when = 0.0;
+    int joint = -1;
+  };
+  [[nodiscard]] JointMargin joint_margin(const motion::Scenario& scenario, double dt = 0.0005) const {
+    motion::Samplerd sampler(scenario);
+    const kinematics::WheelArmd a1(model_.body.arm1);
+    const kinematics::LegArmd a2(model_.body.arm2), a3(model_.body.arm3);
+    Eigen::Matrix<double, kinematics::kArmJointCount, 1> q = motion::nominal_joints();
+    JointMargin out;
+    std::array<int, 3> branch{-1, -1, -1};
+    for (double t = 0.0; t <= t_ + 1e-9; t += dt) {
+      const robot::RobotCommand<double> c = sampler.sample(scenario.start_time() + t).command;
+      const auto r1 = a1.ik(c.arm1, q.segment<3>(0));
+      const auto r2 = a2.ik(c.arm2, q.segment<3>(3));
+      const auto r3 = a3.ik(c.arm3, q.segment<3>(6));
+      q.segment<3>(0) = r1.q;
+      q.segment<3>(3) = r2.q;
+      q.segment<3>(6) = r3.q;
+      const std::array<int, 3> now{r1.branch, r2.branch, r3.branch};
+      if (branch[0] < 0) branch = now;
+      if (r1.status != kinematics::IkStatus::kOk || r2.status != kinematics::IkStatus::kOk ||
+          r3.status != kinematics::IkStatus::kOk || now != branch) {
+        return {-1.0, t, -1};
+      }
+      for (int j = 0; j < 9; ++j) {
+        const auto& lim = robot::kArmsJoints[static_cast<std::size_t>(j)].limits;
+        const double m = std::min(q[j] - lim.angle_min, lim.angle_max - q[j]);
+        if (m < out.margin) out = {m, t, j};
+      }
+    }
+    return out;
   }
 
   //! One rolling segment as planned: its start and end time (s), the wheel centre's course x at both ends
