@@ -71,9 +71,12 @@ TEST(RobotController, InvalidParametersGiveZeroTorqueAndAStatus) {
 // JointController (the independent one-joint composition of the same steps) fed the joint command
 // the IK produced, with the same measurements, bit for bit, along closed-loop runs. The IK's
 // answers reach the targets (FK of random joint angles) to 1e-9 m.
+// The targets come from angles anywhere in the limits, on any branch: the branch guard is off
+// (branch_step_max = inf, every IK answer taken; the guard's own tests are in test_robot_trajectory.cpp).
 TEST(RobotController, EqualsTwelveJointControllersOnExactTargets) {
   std::mt19937_64 rng(arms::test::kSeed);
-  const auto p = arms::robot::arms_robot<double>();
+  auto p = arms::robot::arms_robot<double>();
+  p.branch_step_max = std::numeric_limits<double>::infinity();
   const long runs = arms::test::scaled(4);
   for (long run = 0; run < runs; ++run) {
     const Angles start = random_angles(rng, 0.3);

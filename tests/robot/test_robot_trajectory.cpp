@@ -14,6 +14,9 @@
 
 #include "arms/kinematics/ik_status.hpp"
 #include "arms/kinematics/leg_arm.hpp"
+#include "arms/kinematics/pan_tilt_arm.hpp"
+#include "arms/kinematics/wheel_arm.hpp"
+#include "arms/robot/arms_joints.hpp"
 #include "arms/robot/robot_trajectory.hpp"
 #include "support/robot_fixtures.hpp"
 #include "support/test_config.hpp"
@@ -52,8 +55,11 @@ TEST(RobotTrajectory, UnreachableTargetCommandsTheNearestReachableAnswer) {
 
 TEST(RobotTrajectory, JointLimitTargetsAreFlagged) {
   // Targets the IK reaches only outside the joint limits (found by search, checked with the arm's
-  // own IK): the controller commands the IK's clamped answer and flags kTargetJointLimit.
-  const auto p = arms::robot::arms_robot<double>();
+  // own IK): the controller commands the IK's clamped answer and flags kTargetJointLimit. The
+  // clamped answer may be on another branch far from the start: the branch guard is off here
+  // (branch_step_max = inf; BranchGuard* below test it on).
+  auto p = arms::robot::arms_robot<double>();
+  p.branch_step_max = std::numeric_limits<double>::infinity();
   const Angles s = standing_angles();
   const arms::kinematics::LegArm<double> arm2(p.ik_geometry().arm2);
   std::mt19937_64 rng(arms::test::kSeed + 7);
@@ -160,6 +166,166 @@ TEST(RobotTrajectory, NonFiniteWheelCommandHoldsTheWheel) {
   EXPECT_EQ(traj.joint_command()[11], 1.0);
   EXPECT_TRUE(frame.faults[11] & fault::kTargetInvalid);
   EXPECT_TRUE(std::isfinite(frame.current[11]));
+}
+
+// ---- The branch guard (robot_trajectory.hpp, "No branch change far from the present one") ----
+
+// Each arm's IK branch of joint angles q, from the arms' geometry alone (the models in wheel_arm.hpp,
+// leg_arm.hpp, pan_tilt_arm.hpp; no IK): Arm 1 bit 0 phi2 <= 0; Arms 2 and 3 bit 0 phi3 <= 0, bit 1 the
+// foot above the pitch axis (Z = -l1 cos phi2 - l2 cos(phi2 + phi3) > 0); Arm 4 bit 0 cos phi2 < 0.
+int oracle_branch(std::size_t arm, const Angles& q) {
+  const auto k = arms::robot::arms_robot<double>().ik_geometry();
+  const auto phi = [&q](std::size_t j, double sign, double zero) { return sign * q[j] + zero; };
+  if (arm == 0) return phi(1, k.arm1.axis_sign[1], k.arm1.zero_offset[1]) <= 0.0 ? 1 : 0;
+  if (arm == 3) return std::cos(phi(10, k.arm4.axis_sign[1], k.arm4.zero_offset[1])) < 0.0 ? 1 : 0;
+  const auto& g = arm == 1 ? k.arm2 : k.arm3;
+  const std::size_t f = arm == 1 ? 3 : 6;
+  const double p2 = phi(f + 1, g.axis_sign[1], g.zero_offset[1]), p3 = phi(f + 2, g.axis_sign[2], g.zero_offset[2]);
+  const double z = -g.thigh * std::cos(p2) - g.shank * std::cos(p2 + p3);
+  return (p3 <= 0.0 ? 1 : 0) | (z > 0.0 ? 2 : 0);
+}
+
+// Random targets (continuous sweeps and steps, to angles up to 0.4 rad past the limits, so that an
+// arm's present branch often leaves them while another branch reaches the target): between two
+// periods an arm's joint commands change branch (by the geometric oracle above) only within
+// branch_step_max of every joint. A held arm's present branch (the IK given it as the preferred one)
+// indeed does not reach the target inside the limits, and its answer is far. Both the holds and the
+// allowed far moves on one branch occur (the test would see a jump).
+TEST(RobotTrajectory, BranchGuardNeverJumpsToAFarBranch) {
+  const auto p = arms::robot::arms_robot<double>();
+  const auto k = p.ik_geometry();
+  const arms::kinematics::WheelArm<double> a1(k.arm1);
+  const arms::kinematics::LegArm<double> a2(k.arm2), a3(k.arm3);
+  const arms::kinematics::PanTiltArm<double> a4(k.arm4);
+  const double d = p.branch_step_max;
+  std::mt19937_64 rng(arms::test::kSeed + 31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long holds = 0, would_jump = 0, far_moves = 0, oracle_changes = 0;
+  for (long run = 0; run < arms::test::scaled(12); ++run) {
+    const Angles start = random_angles(rng, 0.05);
+    arms::robot::RobotTrajectory<double> traj(p, start);
+    ASSERT_TRUE(traj.config().ok());
+    Angles from = start, to = random_angles(rng, -0.4);
+    for (int i = 0; i < 3000; ++i) {
+      const int phase = i % 60;
+      if (phase == 0) {
+        from = to;
+        to = random_angles(rng, -0.4);
+      }
+      const bool step = u(rng) < 0.02;  // now and then a step command
+      Angles q{};
+      const double w = step ? 1.0 : static_cast<double>(phase) / 59.0;
+      for (std::size_t j = 0; j < kJointCount; ++j) q[j] = from[j] + w * (to[j] - from[j]);
+      const auto cmd = command_for(q);
+      const Angles before = traj.joint_command();
+      const auto branches = traj.arm_branch();
+      const auto status = traj.arm_status();
+      const auto& frame = traj.step(cmd);
+      const Angles& after = traj.joint_command();
+      for (std::size_t arm = 0; arm < 4; ++arm) {
+        const auto slice = arms::robot::kArmSlices[arm];
+        double move = 0.0;
+        for (std::size_t j = slice.first; j < slice.first + slice.count; ++j) {
+          move = std::max(move, std::fabs(after[j] - before[j]));
+        }
+        // The geometric oracle applies to answers on a branch (kOk, kUnreachable: the projection is
+        // reached on the branch); a clamped answer (kJointLimit) is its branch's candidate clamped
+        // into the limits, which can lie in another geometric class: there the IK's branch label
+        // (arm_branch()) is what the guard keeps.
+        const bool on_branch = traj.arm_status()[arm] != arms::kinematics::IkStatus::kJointLimit &&
+                               status[arm] != arms::kinematics::IkStatus::kJointLimit;
+        if (on_branch && oracle_branch(arm, after) != oracle_branch(arm, before)) {
+          ASSERT_LE(move, d + 1e-12) << "arm " << arm + 1 << " run " << run << " step " << i;
+          ++oracle_changes;
+        }
+        if (traj.arm_branch()[arm] != branches[arm] && branches[arm] != arms::kinematics::kClosestBranch) {
+          ASSERT_LE(move, d + 1e-12) << "arm " << arm + 1 << " run " << run << " step " << i;
+        } else if (move > d) {
+          ++far_moves;
+        }
+        const bool unchanged = move == 0.0 && (frame.faults[slice.first] & fault::kTargetJointLimit);
+        if (!unchanged || branches[arm] == arms::kinematics::kClosestBranch) continue;
+        // An unchanged command flagged kTargetJointLimit: either the IK's own answer is the same (a
+        // target held past the limits on the present branch), or it is a hold, and then the present
+        // branch (the IK given it as preferred) does not reach the target inside the limits and the
+        // answer is on another branch, far.
+        bool hold = false;
+        const auto check = [&](const auto& ik) {
+          double far = 0.0;
+          for (std::size_t i2 = 0; i2 < slice.count; ++i2) {
+            far = std::max(far, std::fabs(ik.q[static_cast<Eigen::Index>(i2)] - before[slice.first + i2]));
+          }
+          if (far == 0.0) return true;
+          hold = true;
+          return ik.branch != branches[arm] && far > d;
+        };
+        const Vector3 c3(before[slice.first], before[slice.first + 1], slice.count == 3 ? before[slice.first + 2] : 0.0);
+        bool justified = false;
+        if (arm == 0) justified = check(a1.ik(cmd.arm1, c3, branches[0]));
+        if (arm == 1) justified = check(a2.ik(cmd.arm2, c3, branches[1]));
+        if (arm == 2) justified = check(a3.ik(cmd.arm3, c3, branches[2]));
+        if (arm == 3) justified = check(a4.ik(cmd.arm4, Vector2(before[9], before[10]), branches[3]));
+        EXPECT_TRUE(justified) << "a needless hold: arm " << arm + 1 << " run " << run << " step " << i;
+        if (!hold) continue;
+        ++holds;
+        if (arm == 0) {
+          const auto free = a1.ik(cmd.arm1, c3);  // the stand-alone IK's choice: another branch, far
+          if (free.branch != branches[0] && free.status == arms::kinematics::IkStatus::kOk) ++would_jump;
+        }
+      }
+    }
+  }
+  EXPECT_GT(holds, 0);
+  EXPECT_GT(would_jump, 0);
+  EXPECT_GT(far_moves, 0);
+  EXPECT_GT(oracle_changes, 0);  // branch changes through the arms' singular poses, within the bound
+}
+
+// exp5's hazard: Arm 1 folding past theta12's limit (95 deg = 1.658 rad) on its elbow branch, where the
+// mirrored branch (theta12 about -1.7 rad) reaches the target inside the limits. The controller keeps
+// theta12's command on its branch, at most at the limit, flags kTargetJointLimit while the target is
+// past it, and follows the target again (FK to 1e-9 m) once it is back. With the guard off
+// (branch_step_max = inf) the same targets make the command jump to the other elbow.
+TEST(RobotTrajectory, BranchGuardKeepsArm1OnItsElbowPastTheLimit) {
+  const double limit = arms::robot::kArmsJoints[1].limits.angle_max;
+  for (const bool guard : {true, false}) {
+    auto p = arms::robot::arms_robot<double>();
+    if (!guard) p.branch_step_max = std::numeric_limits<double>::infinity();
+    const arms::kinematics::WheelArm<double> a1(p.ik_geometry().arm1);
+    Angles q = standing_angles();
+    q[0] = -1.29;
+    q[1] = 1.55;
+    q[2] = 0.0;
+    arms::robot::RobotTrajectory<double> traj(p, q);
+    double lowest = 10.0, highest = -10.0;
+    int flagged = 0;
+    for (int i = 0; i <= 800; ++i) {
+      // theta12's target 1.55 -> 1.80 -> 1.55 rad (0.14 rad past the limit) over 0.4 s.
+      const double s = i <= 400 ? i / 400.0 : (800 - i) / 400.0;
+      Angles target = q;
+      target[1] = 1.55 + 0.25 * s;
+      const auto& frame = traj.step(command_for(target));
+      const double c = traj.joint_command()[1];
+      lowest = std::min(lowest, c);
+      highest = std::max(highest, c);
+      if (target[1] > limit + 1e-3 && (frame.faults[0] & fault::kTargetJointLimit)) ++flagged;
+      if (i == 800) {
+        const Angles& jc = traj.joint_command();
+        const auto reached = a1.fk(Vector3(jc[0], jc[1], jc[2]));
+        if (guard) {
+          EXPECT_LT((reached.position - command_for(target).arm1.position).norm(), 1e-9);
+        }
+      }
+    }
+    if (guard) {
+      EXPECT_GT(lowest, 1.5);  // never the other elbow
+      EXPECT_LE(highest, limit);
+      EXPECT_GT(flagged, 100);
+      EXPECT_EQ(traj.arm_branch()[0], oracle_branch(0, traj.joint_command()));
+    } else {
+      EXPECT_LT(lowest, -1.0);  // the hazard: the stand-alone choice takes the mirrored elbow
+    }
+  }
 }
 
 }  // namespace

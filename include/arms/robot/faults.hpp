@@ -22,7 +22,9 @@ namespace fault {
 //! joint limits) is commanded instead and the reference moves there within the rate limits.
 inline constexpr FaultMask kTargetUnreachable = 1u << 0;
 //! No IK branch reaches the target inside the joint limits: the clamped branch whose end point
-//! is nearest the target is commanded (as kTargetUnreachable).
+//! is nearest the target is commanded (as kTargetUnreachable). Also set when the only answer is on
+//! another branch far from the arm's present command (RobotParameters::branch_step_max): the arm's
+//! last command is held, its branch kept (robot_trajectory.hpp).
 inline constexpr FaultMask kTargetJointLimit = 1u << 1;
 //! The target (or the wheel command) is NaN/inf, or a continuous joint's (the wheel's) command is
 //! beyond its resolution range (RobotParameters::continuous_range()): the last valid joint command

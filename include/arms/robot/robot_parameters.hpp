@@ -111,6 +111,13 @@ struct RobotParameters {
   //! measurements and the outputs are then relative to RobotController::wheel_offset(). Valid:
   //! the wheel without angle limits, 2 T vmax <= Q <= continuous_range() / 4. ARMS in float: 4.
   Scalar wheel_frame = Scalar(0);
+  //! The largest change of any one joint command (rad) by which an arm's command goes to another IK
+  //! branch in one trajectory period; an answer on another branch farther than that is not taken,
+  //! the arm's last command is held (kTargetJointLimit; robot_trajectory.hpp, "No branch change far
+  //! from the present one"). 0.1 rad by default: branches meet only where the arm is singular, and
+  //! a continuous target passes there within it. +inf: the IK's own choice, any branch at any
+  //! distance (a far branch change is then a step command under load). NaN or < 0 act as 0.
+  Scalar branch_step_max = Scalar(0.1);
 
   [[nodiscard]] Scalar trajectory_period() const noexcept { return period; }  ///< T, s
   //! Tc = T / N, s.

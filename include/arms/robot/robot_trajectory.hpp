@@ -8,7 +8,25 @@
 //! * IK kOk: the IK's angles are the motors' commands.
 //! * kUnreachable / kJointLimit: the IK's nearest answer, which is inside the
 //!   joint limits, is commanded (kTargetUnreachable / kTargetJointLimit); the
-//!   reference moves there within the rate limits like any command.
+//!   reference moves there within the rate limits like any command (unless it
+//!   is on a far branch: next item).
+//! * No branch change far from the present one (RobotParameters::branch_step_max,
+//!   d = 0.1 rad by default). Each arm's IK is given its present branch (the
+//!   branch of its last command; at the start the branch of the measured angles)
+//!   as the preferred one, which it takes while it reaches the target inside the
+//!   limits. Where it leaves them the IK takes any feasible branch, however far
+//!   (Arm 1's elbow mirrored from theta12 = +1.6 to -1.7 rad: the arm swinging
+//!   through under load). An answer on another branch than the present one
+//!   whose joints are more than d from the present command is not taken:
+//!   the arm's last command (on the present branch, inside the limits, the
+//!   nearest answer to the target the arm had) is held, reported as kJointLimit
+//!   (kTargetJointLimit), and the present branch kept. Why it holds: the
+//!   command changes branch only by an answer within d of it in every joint, so
+//!   between two periods no joint command moves by more than d unless the
+//!   branch stays the same; branches meet only where the arm is
+//!   singular (a straight knee, a vertical pointing), and there a continuous
+//!   target passes from one to the other within the bound. A target that comes
+//!   back inside the present branch's limits is followed again at once.
 //! * A NaN/inf target (or wheel command): the arm's last valid joint commands
 //!   are held (kTargetInvalid); the reference comes to rest at them within the
 //!   rate limits (holding a command is the braking the trajectory modifier does).
@@ -82,7 +100,15 @@ class RobotTrajectory {
       range_[j] = p_.continuous_range(j);
       frame_.previous[j] = frame_.current[j] = measured[j];
     }
+    // The start's branches: each arm's IK of its own FK from the measured angles is the measured
+    // angles' branch (distance 0), where they are inside the limits; else unknown (the first answer's).
+    start_branch(0, arm1_.ik(arm1_.fk(current3(0)), current3(0)));
+    start_branch(1, arm2_.ik(arm2_.fk(current3(3)), current3(3)));
+    start_branch(2, arm3_.ik(arm3_.fk(current3(6)), current3(6)));
+    const Vector2 q4(command_[9], command_[10]);
+    start_branch(3, arm4_.ik(arm4_.fk(q4), q4));
   }
+
 
   [[nodiscard]] const RobotConfigResult& config() const noexcept { return config_; }
   [[nodiscard]] const Parameters& parameters() const noexcept { return p_; }
@@ -92,6 +118,9 @@ class RobotTrajectory {
   [[nodiscard]] const Angles& joint_command() const noexcept { return command_; }
   //! Each arm's IK status in the last step (Arms 1-4).
   [[nodiscard]] const std::array<kinematics::IkStatus, 4>& arm_status() const noexcept { return arm_status_; }
+  //! Each arm's present IK branch (the branch of its last command; kinematics::kClosestBranch while
+  //! unknown: a start outside the limits or at a singular pose, until the first answer).
+  [[nodiscard]] const std::array<std::uint8_t, 4>& arm_branch() const noexcept { return branch_; }
   //! The last step's trajectory sample of motor `j` (velocity, acceleration, QP diagnostics).
   [[nodiscard]] const TrajectorySample<Scalar>& sample(std::size_t j) const noexcept { return samples_[j]; }
 
@@ -131,17 +160,17 @@ class RobotTrajectory {
     // Arm 1: wheel centre + heading.
     {
       const bool finite = command.arm1.position.allFinite() && std::isfinite(command.arm1.heading);
-      apply_arm(0, finite, finite ? arm1_.ik(command.arm1, current3(0)) : kinematics::IkResult<Scalar, 3>{},
+      apply_arm(0, finite, finite ? arm1_.ik(command.arm1, current3(0), branch_[0]) : kinematics::IkResult<Scalar, 3>{},
                 faults);
     }
     apply_arm(1, command.arm2.allFinite(),
-              command.arm2.allFinite() ? arm2_.ik(command.arm2, current3(3)) : kinematics::IkResult<Scalar, 3>{},
+              command.arm2.allFinite() ? arm2_.ik(command.arm2, current3(3), branch_[1]) : kinematics::IkResult<Scalar, 3>{},
               faults);
     apply_arm(2, command.arm3.allFinite(),
-              command.arm3.allFinite() ? arm3_.ik(command.arm3, current3(6)) : kinematics::IkResult<Scalar, 3>{},
+              command.arm3.allFinite() ? arm3_.ik(command.arm3, current3(6), branch_[2]) : kinematics::IkResult<Scalar, 3>{},
               faults);
     apply_arm(3, command.arm4.allFinite(),
-              command.arm4.allFinite() ? arm4_.ik(command.arm4, Vector2(command_[9], command_[10]))
+              command.arm4.allFinite() ? arm4_.ik(command.arm4, Vector2(command_[9], command_[10]), branch_[3])
                                        : kinematics::IkResult<Scalar, 2>{},
               faults);
     if (!std::isfinite(command.wheel_angle)) {
@@ -176,7 +205,12 @@ class RobotTrajectory {
     if (!finite) {
       bits = fault::kTargetInvalid;  // hold the last valid commands
       arm_status_[arm] = kinematics::IkStatus::kInvalidTarget;
+    } else if (far_branch(arm, ik)) {
+      // Another branch, far from the present command: hold the command, keep the branch (file comment).
+      bits = fault::kTargetJointLimit;
+      arm_status_[arm] = kinematics::IkStatus::kJointLimit;
     } else {
+      branch_[arm] = ik.branch;
       arm_status_[arm] = ik.status;
       if (ik.status == kinematics::IkStatus::kUnreachable) bits |= fault::kTargetUnreachable;
       if (ik.status == kinematics::IkStatus::kJointLimit) bits |= fault::kTargetJointLimit;
@@ -187,6 +221,31 @@ class RobotTrajectory {
       for (std::size_t i = 0; i < slice.count; ++i) command_[slice.first + i] = ik.q[static_cast<Eigen::Index>(i)];
     }
     for (std::size_t i = 0; i < slice.count; ++i) faults[slice.first + i] |= bits;
+  }
+
+  //! Whether `ik` is on another branch than arm `arm`'s present one and more than branch_step_max
+  //! from its present command in some joint.
+  template <int N>
+  [[nodiscard]] bool far_branch(std::size_t arm, const kinematics::IkResult<Scalar, N>& ik) const noexcept {
+    return branch_[arm] != kinematics::kClosestBranch && ik.branch != branch_[arm] &&
+           far_from_command(arm, ik.q, p_.branch_step_max);
+  }
+  //! Whether some joint of `q` is more than `step` from arm `arm`'s present command (NaN: far).
+  template <int N>
+  [[nodiscard]] bool far_from_command(std::size_t arm, const Eigen::Matrix<Scalar, N, 1>& q,
+                                      Scalar step) const noexcept {
+    const ArmSlice slice = kArmSlices[arm];
+    const Scalar d = step > Scalar(0) ? step : Scalar(0);  // NaN and < 0: 0
+    for (std::size_t i = 0; i < slice.count; ++i) {
+      if (!(std::fabs(q[static_cast<Eigen::Index>(i)] - command_[slice.first + i]) <= d)) return true;
+    }
+    return false;
+  }
+  template <int N>
+  void start_branch(std::size_t arm, const kinematics::IkResult<Scalar, N>& ik) noexcept {
+    // The IK of the measured angles' own FK returns them (to rounding) on their branch.
+    const bool known = ik.status == kinematics::IkStatus::kOk && !far_from_command(arm, ik.q, Scalar(1e-6));
+    branch_[arm] = known ? ik.branch : kinematics::kClosestBranch;
   }
 
   Parameters p_{};
@@ -200,6 +259,8 @@ class RobotTrajectory {
   Angles command_{};
   Angles range_{};  // continuous_range() per motor, rad
   std::array<kinematics::IkStatus, 4> arm_status_{};
+  std::array<std::uint8_t, 4> branch_{{kinematics::kClosestBranch, kinematics::kClosestBranch,
+                                        kinematics::kClosestBranch, kinematics::kClosestBranch}};
   Frame frame_{};
 };
 
