@@ -504,6 +504,9 @@ class BlockCrawl {
   }
 
   static constexpr double kMargin = 0.04;         ///< rad, from every angle limit
+  //! rad, from every angle limit at every 0.5 ms sample of the finished plan (build_exp5): kMargin less
+  //! what the joints bend between the points the search checks (measured: 0.0005 rad at most).
+  static constexpr double kSampledMargin = 0.035;
   static constexpr double kFootMargin = 0.01;     ///< m, the foot's flat spot, either side
   static constexpr double kWheelMargin = 0.008;   ///< m
   static constexpr double kPassiveMargin = 0.01;  ///< m
@@ -525,7 +528,7 @@ class BlockCrawl {
   //! `lift`, straight to `top` over `land`, straight down onto it (Swing). The lowest lift, then the
   //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
   //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
-  //! of the path (5 on the slanted part); lift NaN when none.
+  //! of the path (9 on the slanted part); lift NaN when none.
   [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
     return swing_path(p_.state(), which, land);
   }
@@ -567,7 +570,8 @@ class BlockCrawl {
           clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift;
         }
         if (!clear) continue;
-        for (double w : {0.25, 0.5, 0.75, 1.0}) {
+        // 8 points: at 4 the joints bent up to 0.006 rad past kMargin between them (seed 13 at 60 mm).
+        for (double w : {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0}) {
           p = lift + w * (over - lift);
           reach = reach && reachable(s);
         }
@@ -576,13 +580,20 @@ class BlockCrawl {
     }
     return {};
   }
-  //! The swing of swing_path() in `duration` (0.2 up, 0.5 across, 0.3 down).
+  //! The swing of swing_path() in `duration` (the wheel: 0.15 up, 0.05 held there, 0.5 across, 0.3 down).
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
     const State& st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
     if (which == 1) {
-      p_.wheel_to(lift, 0.2 * duration);
+      // A short hold at the lift: the sampler's monotone cubic (scenario_sampler.hpp) has a zero tangent
+      // in every channel at a keyframe next to a zero secant, so with the hold each channel goes from
+      // the lift to `over` (where z turns down and x stops) by the same smoothstep: the wheel moves
+      // along the straight line the search checked. Without it z's tangent at the lift was not zero,
+      // the wheel rose ahead of its way forward and Arm 1's theta11 came within 0.015-0.024 rad of
+      // its limit between the checked points (seeds 2, 6, 12 at 50-55 mm, 13 at 60 mm).
+      p_.wheel_to(lift, 0.15 * duration);
+      p_.wheel_to(lift, 0.05 * duration);
       p_.wheel_to(over, 0.5 * duration);
       p_.wheel_to(land, 0.3 * duration);
       return;
@@ -638,25 +649,44 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   detail::BlockCrawl crawl(field, stance);
   // The straight options alone first, for both ends (a plan found so stays as it is), then with the
   // slanted lift's options (exp5.hpp's file comment), each search at most 400 cycles.
+  // A plan is taken only if its sampled commands, as the controller's IK follows them, keep every joint
+  // of Arms 1-3 kSampledMargin from its limits on the start's branches (joint_margin(), every 0.5 ms):
+  // the search checks kMargin at the keyframes and at points along the paths, this checks between them.
   bool found = false;
+  double joint_margin = 0.0;
+  std::string why;
   for (int pass = 0; pass < 4 && !found; ++pass) {
     crawl = detail::BlockCrawl(field, stance);
     detail::BlockCrawl::Search search;
     search.slanted = pass >= 2;
     found = detail::BlockCrawl::cross(crawl, field.x_end() + (pass % 2 == 0 ? 0.15 + 0.06 : 0.05), search);
+    if (!found) continue;
+    detail::BlockCrawl trial = crawl;  // finish() is called once: on a copy here
+    const motion::Generated gen = trial.planner().finish();
+    if (!gen.ok()) continue;
+    const auto m = trial.planner().joint_margin(gen.scenario);
+    joint_margin = m.margin;
+    if (!(m.margin >= detail::BlockCrawl::kSampledMargin)) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "the plan's joints come within %.4f rad of a limit or change branch at t = %.2f s",
+                    m.margin, m.when);
+      why = buf;
+      found = false;
+    }
   }
   auto& p = crawl.planner();
-  if (!crawl.ok()) {
-    error = "exp5 scenario: " + crawl.message();
+  if (!crawl.ok() || !found) {
+    error = "exp5 scenario: " + (crawl.ok() ? why : crawl.message());
     return false;
   }
   double margin = 0.0;
   if (!finish_terrain_plan(p, "exp5", stance, field.mjcf(o.friction), e, margin, error)) return false;
-  char buf[200];
+  char buf[240];
   std::snprintf(buf, sizeof(buf),
-                "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",
+                "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m, "
+                "joint margin %.3f rad)",
                 static_cast<unsigned long long>(seed), tallest * 1e3, Blocks::kCount, field.x_end() - field.x_start(),
-                field.x_start(), margin);
+                field.x_start(), margin, joint_margin);
   e.terrain = buf;
   e.reach_x = field.x_end() + 0.02;
   add_crawl_feedback(p, o, e);
