@@ -67,6 +67,7 @@
 
 #include <Eigen/Core>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/kinematics.hpp"
 #include "arms/motion.hpp"
 #include "arms/robot.hpp"
@@ -564,15 +565,21 @@ class BlockCrawl {
       if (!reachable(s)) return {};  // higher lifts reach no better
       for (double top = std::max(land.z(), lift.z()) + 0.005; top < land.z() + 0.12; top += 0.005) {
         const Eigen::Vector3d over(land.x(), land.y(), top);
+        // The way from the lift to `over` as the sampler moves it: the feet's a straight line (their
+        // swing holds at both ends, swing()), the wheel's wheel_across().
+        const auto way = [&](double w) {
+          return which == 1 ? wheel_across(st.pose, a, lift, over, land, w) : Eigen::Vector3d(lift + w * (over - lift));
+        };
         bool clear = true, reach = true;
         for (double w = 0.0; w <= 1.0 + 1e-9 && clear; w += 0.05) {
-          const Eigen::Vector3d c = lift + w * (over - lift);
+          const Eigen::Vector3d c = way(w);
           clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift;
         }
         if (!clear) continue;
-        // 8 points: at 4 the joints bent up to 0.006 rad past kMargin between them (seed 13 at 60 mm).
+        // 8 points: at 4, on the straight line, the wheel's way bent Arm 1's theta11 to within
+        // 0.015-0.024 rad of its limit between them (seeds 2, 6, 12 at 50-55 mm, 13 at 60 mm).
         for (double w : {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0}) {
-          p = lift + w * (over - lift);
+          p = way(w);
           reach = reach && reachable(s);
         }
         if (reach) return {l, top, dx};
@@ -580,20 +587,41 @@ class BlockCrawl {
     }
     return {};
   }
-  //! The swing of swing_path() in `duration` (the wheel: 0.15 up, 0.05 held there, 0.5 across, 0.3 down).
+  //! The wheel's swing from the lift to `over` at w in [0, 1] as the sampler interpolates it
+  //! (scenario_sampler.hpp): its keyframes a (at rest), lift, over, land at 0, 0.2, 0.7 and 1 of the
+  //! swing (swing()), each torso-frame channel (the torso still, `pose`) the cubic Hermite with the
+  //! monotone (Brodlie) tangents at lift and over. Not the straight line: where the lift is straight
+  //! up, x's tangent at the lift is 0 but z's is not, so the wheel rises ahead of its way forward
+  //! (0.6-1.3 cm over the line for a 1-6 cm rise), which folds theta11 towards its limit.
+  [[nodiscard]] static Eigen::Vector3d wheel_across(const kinematics::TorsoPose<double>& pose, const Eigen::Vector3d& a,
+                                                    const Eigen::Vector3d& lift, const Eigen::Vector3d& over,
+                                                    const Eigen::Vector3d& land, double w) noexcept {
+    const auto tangent = [](double d0, double d1, double h0, double h1) {
+      if (!(d0 * d1 > 0.0)) return 0.0;
+      const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
+      return (w1 + w2) / (w1 / d0 + w2 / d1);
+    };
+    const Eigen::Vector3d pa = motion::KeyframeBuilder::to_torso(pose, a), p0 = motion::KeyframeBuilder::to_torso(pose, lift);
+    const Eigen::Vector3d p1 = motion::KeyframeBuilder::to_torso(pose, over), pl = motion::KeyframeBuilder::to_torso(pose, land);
+    constexpr double h0 = 0.2, h1 = 0.5, h2 = 0.3;
+    const double w2 = w * w, w3 = w2 * w;
+    const double b00 = 2.0 * w3 - 3.0 * w2 + 1.0, b10 = w3 - 2.0 * w2 + w, b01 = -2.0 * w3 + 3.0 * w2, b11 = w3 - w2;
+    Eigen::Vector3d out;
+    for (int c = 0; c < 3; ++c) {
+      const double d0 = (p0[c] - pa[c]) / h0, d1 = (p1[c] - p0[c]) / h1, d2 = (pl[c] - p1[c]) / h2;
+      const double m0 = arms::detail::exactly_equal(d0, d1) ? d0 : tangent(d0, d1, h0, h1);
+      const double m1 = arms::detail::exactly_equal(d1, d2) ? d1 : tangent(d1, d2, h1, h2);
+      out[c] = b00 * p0[c] + b10 * h1 * m0 + b01 * p1[c] + b11 * h1 * m1;
+    }
+    return motion::KeyframeBuilder::to_ground(pose, out);
+  }
+  //! The swing of swing_path() in `duration` (the wheel: 0.2 up, 0.5 across, 0.3 down, as wheel_across()).
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {
     const State& st = p_.state();
     const Eigen::Vector3d a = which == 1 ? st.wheel_contact : which == 2 ? st.foot2 : st.foot3;
     const Eigen::Vector3d lift = a + Eigen::Vector3d(w.lift_dx, 0.0, w.lift), over(land.x(), land.y(), w.top);
     if (which == 1) {
-      // A short hold at the lift: the sampler's monotone cubic (scenario_sampler.hpp) has a zero tangent
-      // in every channel at a keyframe next to a zero secant, so with the hold each channel goes from
-      // the lift to `over` (where z turns down and x stops) by the same smoothstep: the wheel moves
-      // along the straight line the search checked. Without it z's tangent at the lift was not zero,
-      // the wheel rose ahead of its way forward and Arm 1's theta11 came within 0.015-0.024 rad of
-      // its limit between the checked points (seeds 2, 6, 12 at 50-55 mm, 13 at 60 mm).
-      p_.wheel_to(lift, 0.15 * duration);
-      p_.wheel_to(lift, 0.05 * duration);
+      p_.wheel_to(lift, 0.2 * duration);
       p_.wheel_to(over, 0.5 * duration);
       p_.wheel_to(land, 0.3 * duration);
       return;

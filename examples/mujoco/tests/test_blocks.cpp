@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
@@ -260,6 +261,51 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
         << "seed " << seed << " H " << h << ": " << error;
     EXPECT_GE(margin, arms::motion::kRequiredStabilityMargin);
     EXPECT_GT(e.planned.back().x, field.x_end() + 0.02);
+  }
+}
+
+// The plans' joint margin (build_exp5's acceptance, BasicTerrainPlanner::joint_margin()) against brute
+// force over the interpolated segments: the finished scenario sampled every 0.2 ms (2.5x finer than
+// the check), each arm's IK followed from the nominal joints sample to sample, each sample's Arms 1-3
+// angles checked for their distance from Table I's limits and for the nominal branches by the angles
+// themselves (Arm 1's elbow theta12 > 0, the knees theta23, theta33 > 0: the mirrored elbow that
+// made seeds 0 @ 50 mm, 9 @ 60 and 99 @ 40 fall). The layouts: those three and a random one.
+TEST(BlockLayout, Exp5PlansKeepTheirJointsOffTheLimitsBetweenKeyframes) {
+  std::vector<std::pair<std::int64_t, double>> layouts = {{0, 50.0}, {9, 60.0}, {99, 40.0}};
+  std::mt19937_64 pick(arms::test::kSeed + 811);
+  for (int i = 0; i < 1; ++i) {
+    const auto seed = static_cast<std::int64_t>(pick() >> 1);
+    layouts.emplace_back(seed, 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick));
+  }
+  const arms::motion::RobotModel model;
+  const arms::kinematics::WheelArmd a1(model.body.arm1);
+  const arms::kinematics::LegArmd a2(model.body.arm2), a3(model.body.arm3);
+  for (const auto& [seed, h] : layouts) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp5";
+    o.block_seed = seed;
+    o.block_height_mm = h;
+    arms::mujoco::Experiment e;
+    std::string error;
+    ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error)) << "seed " << seed << " H " << h << ": " << error;
+    arms::motion::Samplerd sampler(e.scenario);
+    Eigen::Matrix<double, arms::kinematics::kArmJointCount, 1> q = arms::motion::nominal_joints();
+    double worst = std::numeric_limits<double>::infinity();
+    bool nominal = true;
+    for (double t = e.scenario.start_time(); t <= e.scenario.end_time(); t += 2e-4) {
+      const auto c = sampler.sample(t).command;
+      q.segment<3>(0) = a1.ik(c.arm1, q.segment<3>(0)).q;
+      q.segment<3>(3) = a2.ik(c.arm2, q.segment<3>(3)).q;
+      q.segment<3>(6) = a3.ik(c.arm3, q.segment<3>(6)).q;
+      nominal = nominal && q[1] > 0.0 && q[5] > 0.0 && q[8] > 0.0;
+      for (std::size_t j = 0; j < 9; ++j) {
+        const auto& lim = arms::robot::kArmsJoints[j].limits;
+        const double x = q[static_cast<Eigen::Index>(j)];
+        worst = std::min({worst, x - lim.angle_min, lim.angle_max - x});
+      }
+    }
+    EXPECT_TRUE(nominal) << "seed " << seed << " H " << h;
+    EXPECT_GE(worst, arms::mujoco::detail::BlockCrawl::kSampledMargin) << "seed " << seed << " H " << h;
   }
 }
 
