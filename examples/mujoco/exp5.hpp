@@ -22,9 +22,12 @@
 //! After 2 and 4 the torso pitches about the axle to the terrain's line between the passive wheels'
 //! contact and the wheel's (settled()), so Arm 1 stays near its nominal posture on any block.
 //! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
-//! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
-//! way), at the commanded points and at the feet raised by their radius as the runner commands them,
-//! along the whole path, so no choice asks for an unreachable keyframe. The choices (the wheel's landing
+//! from every angle limit (and on the nominal branches: Arm 1's elbow theta12 > 0.2 rad and its theta13
+//! near 0, the knees bent the nominal way), at the commanded points and at the feet raised by their radius
+//! as the runner commands them, along the whole path (the wheel's swing on the sampler's own curve,
+//! wheel_across()), so no choice asks for an unreachable keyframe. build_exp5 then samples the finished
+//! plan every 0.5 ms as the controller's IK follows it (BasicTerrainPlanner::joint_margin()) and takes
+//! it only if every joint of Arms 1-3 stays kSampledMargin from its limits on the start's branches. The choices (the wheel's landing
 //! and the push's length) are searched depth first, the farthest first (cross()).
 //!
 //! ## The slanted lift (the step off the last block)

@@ -50,8 +50,8 @@ else()
   arms_sim_test(exp7 run --experiment exp7)  # the whole 98 s course: 10-13 s on an idle 2-core machine
   # The corner of its ranges at the low friction (the step-up, the lawn and the way back slipped there).
   arms_sim_test(exp7_friction_low run --experiment exp7 --friction 0.5 --slope-deg 10 --mass-scale 1.2)
-  # The crawl until the torso is past the field's far edge (at 84 s of the 96 s plan), at mass x1.1: open loop
-  # the torso lagged its plan by up to 3.5 cm and stopped short at 0.93 m (tilt 18 deg); closed on the pose
-  # estimate (crawl_feedback.hpp) it crosses.
-  arms_sim_test(exp5 run --experiment exp5 --duration 86 --mass-scale 1.1)
+  # The crawl until the torso is past the field's far edge and the 2 cm beyond (at 88.3 s of the 102.7 s
+  # plan), at mass x1.1: open loop the torso lagged its plan by up to 3.5 cm and stopped short at 0.93 m
+  # (tilt 18 deg); closed on the pose estimate (crawl_feedback.hpp) it crosses.
+  arms_sim_test(exp5 run --experiment exp5 --duration 90 --mass-scale 1.1)
 endif()
