@@ -243,7 +243,9 @@ class RobotTrajectory {
   }
   template <int N>
   void start_branch(std::size_t arm, const kinematics::IkResult<Scalar, N>& ik) noexcept {
-    // The IK of the measured angles' own FK returns them (to rounding) on their branch.
+    // The IK of the measured angles' own FK returns them (to rounding) on their branch. 1e-6 rad is
+    // far above that rounding in double; a float round trip that misses by more leaves the branch
+    // unknown (then the first answer's, as at a singular start).
     const bool known = ik.status == kinematics::IkStatus::kOk && !far_from_command(arm, ik.q, Scalar(1e-6));
     branch_[arm] = known ? ik.branch : kinematics::kClosestBranch;
   }
