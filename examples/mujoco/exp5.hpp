@@ -507,6 +507,34 @@ class BlockCrawl {
     return std::max({top + pw.radius - ax.z() + kClearance, rest(a, pitch) + kClearance, rest(b, pitch) + kClearance});
   }
 
+  //! The wheel's swing from the lift to `over` at w in [0, 1] as the sampler interpolates it
+  //! (scenario_sampler.hpp): its keyframes a (at rest), lift, over, land at 0, 0.2, 0.7 and 1 of the
+  //! swing (swing()), each torso-frame channel (the torso still, `pose`) the cubic Hermite with the
+  //! monotone (Brodlie) tangents at lift and over. Not the straight line: where the lift is straight
+  //! up, x's tangent at the lift is 0 but z's is not, so the wheel rises ahead of its way forward
+  //! (0.6-1.3 cm over the line for a 1-6 cm rise), which folds theta11 towards its limit.
+  [[nodiscard]] static Eigen::Vector3d wheel_across(const kinematics::TorsoPose<double>& pose, const Eigen::Vector3d& a,
+                                                    const Eigen::Vector3d& lift, const Eigen::Vector3d& over,
+                                                    const Eigen::Vector3d& land, double w) noexcept {
+    const auto tangent = [](double d0, double d1, double h0, double h1) {
+      if (!(d0 * d1 > 0.0)) return 0.0;
+      const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
+      return (w1 + w2) / (w1 / d0 + w2 / d1);
+    };
+    const Eigen::Vector3d pa = motion::KeyframeBuilder::to_torso(pose, a), p0 = motion::KeyframeBuilder::to_torso(pose, lift);
+    const Eigen::Vector3d p1 = motion::KeyframeBuilder::to_torso(pose, over), pl = motion::KeyframeBuilder::to_torso(pose, land);
+    constexpr double h0 = 0.2, h1 = 0.5, h2 = 0.3;
+    const double w2 = w * w, w3 = w2 * w;
+    const double b00 = 2.0 * w3 - 3.0 * w2 + 1.0, b10 = w3 - 2.0 * w2 + w, b01 = -2.0 * w3 + 3.0 * w2, b11 = w3 - w2;
+    Eigen::Vector3d out;
+    for (int c = 0; c < 3; ++c) {
+      const double d0 = (p0[c] - pa[c]) / h0, d1 = (p1[c] - p0[c]) / h1, d2 = (pl[c] - p1[c]) / h2;
+      const double m0 = arms::detail::exactly_equal(d0, d1) ? d0 : tangent(d0, d1, h0, h1);
+      const double m1 = arms::detail::exactly_equal(d1, d2) ? d1 : tangent(d1, d2, h1, h2);
+      out[c] = b00 * p0[c] + b10 * h1 * m0 + b01 * p1[c] + b11 * h1 * m1;
+    }
+    return motion::KeyframeBuilder::to_ground(pose, out);
+  }
   static constexpr double kMargin = 0.04;         ///< rad, from every angle limit
   //! rad, from every angle limit at every 0.5 ms sample of the finished plan (build_exp5): kMargin less
   //! what the joints bend between the points the search checks (measured: 0.0005 rad at most).
@@ -589,34 +617,6 @@ class BlockCrawl {
       }
     }
     return {};
-  }
-  //! The wheel's swing from the lift to `over` at w in [0, 1] as the sampler interpolates it
-  //! (scenario_sampler.hpp): its keyframes a (at rest), lift, over, land at 0, 0.2, 0.7 and 1 of the
-  //! swing (swing()), each torso-frame channel (the torso still, `pose`) the cubic Hermite with the
-  //! monotone (Brodlie) tangents at lift and over. Not the straight line: where the lift is straight
-  //! up, x's tangent at the lift is 0 but z's is not, so the wheel rises ahead of its way forward
-  //! (0.6-1.3 cm over the line for a 1-6 cm rise), which folds theta11 towards its limit.
-  [[nodiscard]] static Eigen::Vector3d wheel_across(const kinematics::TorsoPose<double>& pose, const Eigen::Vector3d& a,
-                                                    const Eigen::Vector3d& lift, const Eigen::Vector3d& over,
-                                                    const Eigen::Vector3d& land, double w) noexcept {
-    const auto tangent = [](double d0, double d1, double h0, double h1) {
-      if (!(d0 * d1 > 0.0)) return 0.0;
-      const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
-      return (w1 + w2) / (w1 / d0 + w2 / d1);
-    };
-    const Eigen::Vector3d pa = motion::KeyframeBuilder::to_torso(pose, a), p0 = motion::KeyframeBuilder::to_torso(pose, lift);
-    const Eigen::Vector3d p1 = motion::KeyframeBuilder::to_torso(pose, over), pl = motion::KeyframeBuilder::to_torso(pose, land);
-    constexpr double h0 = 0.2, h1 = 0.5, h2 = 0.3;
-    const double w2 = w * w, w3 = w2 * w;
-    const double b00 = 2.0 * w3 - 3.0 * w2 + 1.0, b10 = w3 - 2.0 * w2 + w, b01 = -2.0 * w3 + 3.0 * w2, b11 = w3 - w2;
-    Eigen::Vector3d out;
-    for (int c = 0; c < 3; ++c) {
-      const double d0 = (p0[c] - pa[c]) / h0, d1 = (p1[c] - p0[c]) / h1, d2 = (pl[c] - p1[c]) / h2;
-      const double m0 = arms::detail::exactly_equal(d0, d1) ? d0 : tangent(d0, d1, h0, h1);
-      const double m1 = arms::detail::exactly_equal(d1, d2) ? d1 : tangent(d1, d2, h1, h2);
-      out[c] = b00 * p0[c] + b10 * h1 * m0 + b01 * p1[c] + b11 * h1 * m1;
-    }
-    return motion::KeyframeBuilder::to_ground(pose, out);
   }
   //! The swing of swing_path() in `duration` (the wheel: 0.2 up, 0.5 across, 0.3 down, as wheel_across()).
   void swing(int which, const Eigen::Vector3d& land, const Swing& w, double duration) {

@@ -309,4 +309,54 @@ TEST(BlockLayout, Exp5PlansKeepTheirJointsOffTheLimitsBetweenKeyframes) {
   }
 }
 
+// BlockCrawl::wheel_across() (the wheel's swing between its lift and the point over its landing, the
+// way the search checks) against the sampler itself: random swings (lifts straight up or 1-2 cm
+// forward, 1-5 cm high, 4-14 cm forward, tops 0.5-4 cm over the higher end, the torso pitched
+// 0-0.1 rad nose-down or up first) planned with the wheel_to() keyframes the crawl uses (0.2, 0.5 and
+// 0.3 of the swing), the finished scenario sampled along the swing's slanted part: the wheel's contact
+// (the commanded centre taken back to the ground frame, a radius below it) is wheel_across()'s point to
+// 1e-9 m. The straight line between the keyframes is 0.5 cm or more off it in some swings.
+TEST(BlockLayout, WheelAcrossIsTheSampledSwing) {
+  using arms::mujoco::detail::BlockCrawl;
+  std::mt19937_64 rng(arms::test::kSeed + 907);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const arms::motion::Stance stance;
+  const double r = arms::robot::arms_arm1<double>().wheel_radius;
+  int checked = 0;
+  double off_line = 0.0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Blocks field = make_blocks(rng() >> 1, 0.02, stance.wheel_x + r + 0.3);  // the blocks far ahead
+    BlockCrawl crawl(field, stance);
+    auto& p = crawl.planner();
+    const double pitch = 0.1 * (2.0 * u(rng) - 1.0);
+    const Eigen::Vector3d wheel = p.state().wheel_contact;
+    if (pitch != 0.0) p.pitch_up(std::fabs(pitch), 0.5, pitch > 0.0, wheel);
+    const auto pose = p.state().pose;
+    const Eigen::Vector3d a = p.state().wheel_contact;
+    const double dx = 0.01 * static_cast<double>(rng() % 3);
+    const Eigen::Vector3d lift = a + Eigen::Vector3d(dx, 0.0, 0.01 + 0.04 * u(rng));
+    const Eigen::Vector3d land = p.wheel_on_ground(a.x() + 0.04 + 0.10 * u(rng));
+    const Eigen::Vector3d over(land.x(), land.y(), std::max(land.z(), lift.z()) + 0.005 + 0.035 * u(rng));
+    const double t0 = p.time(), d = 0.9;
+    p.wheel_to(lift, 0.2 * d);
+    p.wheel_to(over, 0.5 * d);
+    p.wheel_to(land, 0.3 * d);
+    if (!p.ok()) continue;  // out of Arm 1's reach
+    const arms::motion::Generated gen = p.finish();
+    ASSERT_TRUE(gen.ok());
+    arms::motion::Samplerd sampler(gen.scenario);
+    for (double w = 0.0; w <= 1.0 + 1e-12; w += 0.05) {
+      const double t = gen.scenario.start_time() + t0 + 0.2 * d + w * 0.5 * d;
+      const Eigen::Vector3d centre = arms::motion::KeyframeBuilder::to_ground(pose, sampler.sample(t).command.arm1.position);
+      const Eigen::Vector3d contact = centre - Eigen::Vector3d(0.0, 0.0, r);
+      const Eigen::Vector3d expected = BlockCrawl::wheel_across(pose, a, lift, over, land, w);
+      ASSERT_LT((contact - expected).norm(), 1e-9) << "trial " << trial << " w " << w;
+      off_line = std::max(off_line, (contact - (lift + w * (over - lift))).norm());
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(off_line, 0.005);
+}
+
 }  // namespace
