@@ -25,9 +25,12 @@
 //! their velocity and acceleration limits (swing(), segment_time()): the paper's trajectory mode passes
 //! such commands unchanged; a foot's forward move planned faster overshot there and rang.
 //! Each candidate keyframe is checked by the arms' IK from the nominal branch with a margin of 0.04 rad
-//! from every angle limit (and on the nominal branch: Arm 1's theta13 near 0, the knees bent the nominal
-//! way), at the commanded points and at the feet raised by their radius as the runner commands them,
-//! along the whole path, so no choice asks for an unreachable keyframe. The choices (the wheel's landing
+//! from every angle limit (and on the nominal branches: Arm 1's elbow theta12 > 0.2 rad and its theta13
+//! near 0, the knees bent the nominal way), at the commanded points and at the feet raised by their radius
+//! as the runner commands them, along the whole path (the wheel's swing on the sampler's own curve,
+//! wheel_across()), so no choice asks for an unreachable keyframe. build_exp5 then samples the finished
+//! plan every 0.5 ms as the controller's IK follows it (BasicTerrainPlanner::joint_margin()) and takes
+//! it only if every joint of Arms 1-3 stays kSampledMargin from its limits on the start's branches. The choices (the wheel's landing
 //! and the push's length) are searched depth first, the farthest first (cross()).
 //!
 //! ## The slanted lift (the step off the last block)
@@ -70,6 +73,7 @@
 
 #include <Eigen/Core>
 
+#include "arms/detail/exact_compare.hpp"
 #include "arms/kinematics.hpp"
 #include "arms/motion.hpp"
 #include "arms/robot.hpp"
@@ -117,7 +121,11 @@ class BlockCrawl {
         const double q = r.q[static_cast<Eigen::Index>(j)];
         if (q < s.limits.angle_min + kMargin || q > s.limits.angle_max - kMargin) return false;
       }
-      if (std::fabs(r.q[2]) > 1.0 || r.q[5] < 0.2 || r.q[8] < 0.2) return false;  // the nominal branches
+      // The nominal branches: Arm 1's elbow (theta12 > 0; the other branch mirrors it to theta12 < 0) and
+      // steering (theta13 near 0), the knees bent the nominal way. Without the elbow's, a push's end on
+      // Arm 1's other elbow branch was accepted (theta12 -1.69 rad, inside its limits) while the push
+      // itself, sampled as the controller's IK follows it from branch 0, ran theta12 into its limit.
+      if (r.q[1] < 0.2 || std::fabs(r.q[2]) > 1.0 || r.q[5] < 0.2 || r.q[8] < 0.2) return false;
     }
     return true;
   }
@@ -502,7 +510,38 @@ class BlockCrawl {
     return std::max({top + pw.radius - ax.z() + kClearance, rest(a, pitch) + kClearance, rest(b, pitch) + kClearance});
   }
 
+  //! The wheel's swing from the lift to `over` at w in [0, 1] as the sampler interpolates it
+  //! (scenario_sampler.hpp): its keyframes a (at rest), lift, over, land at 0, 0.2, 0.7 and 1 of the
+  //! swing (swing()), each torso-frame channel (the torso still, `pose`) the cubic Hermite with the
+  //! monotone (Brodlie) tangents at lift and over. Not the straight line: where the lift is straight
+  //! up, x's tangent at the lift is 0 but z's is not, so the wheel rises ahead of its way forward
+  //! (0.6-1.3 cm over the line for a 1-6 cm rise), which folds theta11 towards its limit.
+  [[nodiscard]] static Eigen::Vector3d wheel_across(const kinematics::TorsoPose<double>& pose, const Eigen::Vector3d& a,
+                                                    const Eigen::Vector3d& lift, const Eigen::Vector3d& over,
+                                                    const Eigen::Vector3d& land, double w) noexcept {
+    const auto tangent = [](double d0, double d1, double h0, double h1) {
+      if (!(d0 * d1 > 0.0)) return 0.0;
+      const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
+      return (w1 + w2) / (w1 / d0 + w2 / d1);
+    };
+    const Eigen::Vector3d pa = motion::KeyframeBuilder::to_torso(pose, a), p0 = motion::KeyframeBuilder::to_torso(pose, lift);
+    const Eigen::Vector3d p1 = motion::KeyframeBuilder::to_torso(pose, over), pl = motion::KeyframeBuilder::to_torso(pose, land);
+    constexpr double h0 = 0.2, h1 = 0.5, h2 = 0.3;
+    const double w2 = w * w, w3 = w2 * w;
+    const double b00 = 2.0 * w3 - 3.0 * w2 + 1.0, b10 = w3 - 2.0 * w2 + w, b01 = -2.0 * w3 + 3.0 * w2, b11 = w3 - w2;
+    Eigen::Vector3d out;
+    for (int c = 0; c < 3; ++c) {
+      const double d0 = (p0[c] - pa[c]) / h0, d1 = (p1[c] - p0[c]) / h1, d2 = (pl[c] - p1[c]) / h2;
+      const double m0 = arms::detail::exactly_equal(d0, d1) ? d0 : tangent(d0, d1, h0, h1);
+      const double m1 = arms::detail::exactly_equal(d1, d2) ? d1 : tangent(d1, d2, h1, h2);
+      out[c] = b00 * p0[c] + b10 * h1 * m0 + b01 * p1[c] + b11 * h1 * m1;
+    }
+    return motion::KeyframeBuilder::to_ground(pose, out);
+  }
   static constexpr double kMargin = 0.04;         ///< rad, from every angle limit
+  //! rad, from every angle limit at every 0.5 ms sample of the finished plan (build_exp5): kMargin less
+  //! what the joints bend between the points the search checks (measured: 0.0005 rad at most).
+  static constexpr double kSampledMargin = 0.035;
   static constexpr double kFootMargin = 0.01;     ///< m, the foot's flat spot, either side
   static constexpr double kWheelMargin = 0.008;   ///< m
   static constexpr double kPassiveMargin = 0.01;  ///< m
@@ -529,7 +568,7 @@ class BlockCrawl {
   //! `lift`, straight to `top` over `land`, straight down onto it (Swing). The lowest lift, then the
   //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
   //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
-  //! of the path (5 on the slanted part); lift NaN when none.
+  //! of the path (9 on the slanted part); lift NaN when none.
   [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
     return swing_path(p_.state(), which, land);
   }
@@ -565,14 +604,21 @@ class BlockCrawl {
       if (!reachable(s)) return {};  // higher lifts reach no better
       for (double top = std::max(land.z(), lift.z()) + 0.005; top < land.z() + 0.12; top += 0.005) {
         const Eigen::Vector3d over(land.x(), land.y(), top);
+        // The way from the lift to `over` as the sampler moves it: the feet's a straight line (their
+        // swing holds at both ends, swing()), the wheel's wheel_across().
+        const auto way = [&](double w) {
+          return which == 1 ? wheel_across(st.pose, a, lift, over, land, w) : Eigen::Vector3d(lift + w * (over - lift));
+        };
         bool clear = true, reach = true;
         for (double w = 0.0; w <= 1.0 + 1e-9 && clear; w += 0.05) {
-          const Eigen::Vector3d c = lift + w * (over - lift);
+          const Eigen::Vector3d c = way(w);
           clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift;
         }
         if (!clear) continue;
-        for (double w : {0.25, 0.5, 0.75, 1.0}) {
-          p = lift + w * (over - lift);
+        // 8 points: at 4, on the straight line, the wheel's way bent Arm 1's theta11 to within
+        // 0.015-0.024 rad of its limit between them (seeds 2, 6, 12 at 50-55 mm, 13 at 60 mm).
+        for (double w : {0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0}) {
+          p = way(w);
           reach = reach && reachable(s);
         }
         if (reach) return {l, top, dx};
@@ -625,8 +671,8 @@ class BlockCrawl {
     }
     return h;
   }
-  //! The swing of swing_path(), nominally in `duration`: the wheel 0.2 of it up, 0.5 across, 0.3 down; a
-  //! foot 0.06 up and held there to 0.2, 0.24 slanted to the top over the landing, held there kOverHold,
+  //! The swing of swing_path(), nominally in `duration`: the wheel 0.2 of it up, 0.5 across, 0.3 down (the
+  //! three stretched together, so that the sampler's curve keeps its shape, wheel_across()); a foot 0.06 up and held there to 0.2, 0.24 slanted to the top over the landing, held there kOverHold,
   //! 0.24 down. Each move takes at least segment_time(): the joint commands within kRateShare of their
   //! limits, so that the paper's trajectory modification, which passes commands inside the limits
   //! unchanged, follows them (docs/simulation.md, "exp5's results"). The lift (with its hold) takes at
@@ -640,10 +686,14 @@ class BlockCrawl {
       return std::max(share * duration, segment_time(st, which, from, to));
     };
     if (which == 1) {
-      const double across = move_time(lift, over, 0.5), down = move_time(over, land, 0.3);
-      p_.wheel_to(lift, std::max(move_time(a, lift, 0.2), 0.25 * (across + down)));
-      p_.wheel_to(over, across);
-      p_.wheel_to(land, down);
+      // One scale for the three moves: the monotone cubic's tangents depend only on the ratios of the
+      // segments' durations, so the path is wheel_across()'s whatever the scale (and the lift takes a
+      // quarter of the rest, as the feedback's blend needs).
+      const double scale = std::max({duration, segment_time(st, which, a, lift) / 0.2,
+                                     segment_time(st, which, lift, over) / 0.5, segment_time(st, which, over, land) / 0.3});
+      p_.wheel_to(lift, 0.2 * scale);
+      p_.wheel_to(over, 0.5 * scale);
+      p_.wheel_to(land, 0.3 * scale);
       return;
     }
     const double up = move_time(a, lift, 0.06), across = move_time(lift, over, 0.24),
@@ -702,25 +752,44 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   detail::BlockCrawl crawl(field, stance);
   // The straight options alone first, for both ends (a plan found so stays as it is), then with the
   // slanted lift's options (exp5.hpp's file comment), each search at most 400 cycles.
+  // A plan is taken only if its sampled commands, as the controller's IK follows them, keep every joint
+  // of Arms 1-3 kSampledMargin from its limits on the start's branches (joint_margin(), every 0.5 ms):
+  // the search checks kMargin at the keyframes and at points along the paths, this checks between them.
   bool found = false;
+  double joint_margin = 0.0;
+  std::string why;
   for (int pass = 0; pass < 4 && !found; ++pass) {
     crawl = detail::BlockCrawl(field, stance);
     detail::BlockCrawl::Search search;
     search.slanted = pass >= 2;
     found = detail::BlockCrawl::cross(crawl, field.x_end() + (pass % 2 == 0 ? 0.15 + 0.06 : 0.05), search);
+    if (!found) continue;
+    detail::BlockCrawl trial = crawl;  // finish() is called once: on a copy here
+    const motion::Generated gen = trial.planner().finish();
+    if (!gen.ok()) continue;
+    const auto m = trial.planner().joint_margin(gen.scenario);
+    joint_margin = m.margin;
+    if (!(m.margin >= detail::BlockCrawl::kSampledMargin)) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "the plan's joints come within %.4f rad of a limit or change branch at t = %.2f s",
+                    m.margin, m.when);
+      why = buf;
+      found = false;
+    }
   }
   auto& p = crawl.planner();
-  if (!crawl.ok()) {
-    error = "exp5 scenario: " + crawl.message();
+  if (!crawl.ok() || !found) {
+    error = "exp5 scenario: " + (crawl.ok() ? why : crawl.message());
     return false;
   }
   double margin = 0.0;
   if (!finish_terrain_plan(p, "exp5", stance, field.mjcf(o.friction), e, margin, error)) return false;
-  char buf[200];
+  char buf[240];
   std::snprintf(buf, sizeof(buf),
-                "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m)",
+                "blocks: seed %llu, tallest %g mm, %d blocks over %.2f m from x = %.2f m (stability margin %.3f m, "
+                "joint margin %.3f rad)",
                 static_cast<unsigned long long>(seed), tallest * 1e3, Blocks::kCount, field.x_end() - field.x_start(),
-                field.x_start(), margin);
+                field.x_start(), margin, joint_margin);
   e.terrain = buf;
   e.reach_x = field.x_end() + 0.02;
   add_crawl_feedback(p, o, e);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
@@ -263,6 +264,101 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
     EXPECT_GE(margin, arms::motion::kRequiredStabilityMargin);
     EXPECT_GT(e.planned.back().x, field.x_end() + 0.02);
   }
+}
+
+// The plans' joint margin (build_exp5's acceptance, BasicTerrainPlanner::joint_margin()) against brute
+// force over the interpolated segments: the finished scenario sampled every 0.2 ms (2.5x finer than
+// the check), each arm's IK followed from the nominal joints sample to sample, each sample's Arms 1-3
+// angles checked for their distance from Table I's limits and for the nominal branches by the angles
+// themselves (Arm 1's elbow theta12 > 0, the knees theta23, theta33 > 0: the mirrored elbow that
+// made seeds 0 @ 50 mm, 9 @ 60 and 99 @ 40 fall). The layouts: those three and a random one.
+TEST(BlockLayout, Exp5PlansKeepTheirJointsOffTheLimitsBetweenKeyframes) {
+  std::vector<std::pair<std::int64_t, double>> layouts = {{0, 50.0}, {9, 60.0}, {99, 40.0}};
+  std::mt19937_64 pick(arms::test::kSeed + 811);
+  for (int i = 0; i < 1; ++i) {
+    const auto seed = static_cast<std::int64_t>(pick() >> 1);
+    layouts.emplace_back(seed, 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick));
+  }
+  const arms::motion::RobotModel model;
+  const arms::kinematics::WheelArmd a1(model.body.arm1);
+  const arms::kinematics::LegArmd a2(model.body.arm2), a3(model.body.arm3);
+  for (const auto& [seed, h] : layouts) {
+    arms::mujoco::RunOptions o;
+    o.experiment = "exp5";
+    o.block_seed = seed;
+    o.block_height_mm = h;
+    arms::mujoco::Experiment e;
+    std::string error;
+    ASSERT_TRUE(arms::mujoco::build_exp5(o, e, error)) << "seed " << seed << " H " << h << ": " << error;
+    arms::motion::Samplerd sampler(e.scenario);
+    Eigen::Matrix<double, arms::kinematics::kArmJointCount, 1> q = arms::motion::nominal_joints();
+    double worst = std::numeric_limits<double>::infinity();
+    bool nominal = true;
+    for (double t = e.scenario.start_time(); t <= e.scenario.end_time(); t += 2e-4) {
+      const auto c = sampler.sample(t).command;
+      q.segment<3>(0) = a1.ik(c.arm1, q.segment<3>(0)).q;
+      q.segment<3>(3) = a2.ik(c.arm2, q.segment<3>(3)).q;
+      q.segment<3>(6) = a3.ik(c.arm3, q.segment<3>(6)).q;
+      nominal = nominal && q[1] > 0.0 && q[5] > 0.0 && q[8] > 0.0;
+      for (std::size_t j = 0; j < 9; ++j) {
+        const auto& lim = arms::robot::kArmsJoints[j].limits;
+        const double x = q[static_cast<Eigen::Index>(j)];
+        worst = std::min({worst, x - lim.angle_min, lim.angle_max - x});
+      }
+    }
+    EXPECT_TRUE(nominal) << "seed " << seed << " H " << h;
+    EXPECT_GE(worst, arms::mujoco::detail::BlockCrawl::kSampledMargin) << "seed " << seed << " H " << h;
+  }
+}
+
+// BlockCrawl::wheel_across() (the wheel's swing between its lift and the point over its landing, the
+// way the search checks) against the sampler itself: random swings (lifts straight up or 1-2 cm
+// forward, 1-5 cm high, 4-14 cm forward, tops 0.5-4 cm over the higher end, the torso pitched
+// 0-0.1 rad nose-down or up first) planned with the wheel_to() keyframes the crawl uses (0.2, 0.5 and
+// 0.3 of the swing), the finished scenario sampled along the swing's slanted part: the wheel's contact
+// (the commanded centre taken back to the ground frame, a radius below it) is wheel_across()'s point to
+// 1e-9 m. The straight line between the keyframes is 0.5 cm or more off it in some swings.
+TEST(BlockLayout, WheelAcrossIsTheSampledSwing) {
+  using arms::mujoco::detail::BlockCrawl;
+  std::mt19937_64 rng(arms::test::kSeed + 907);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const arms::motion::Stance stance;
+  const double r = arms::robot::arms_arm1<double>().wheel_radius;
+  int checked = 0;
+  double off_line = 0.0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Blocks field = make_blocks(rng() >> 1, 0.02, stance.wheel_x + r + 0.3);  // the blocks far ahead
+    BlockCrawl crawl(field, stance);
+    auto& p = crawl.planner();
+    const double pitch = 0.1 * (2.0 * u(rng) - 1.0);
+    const Eigen::Vector3d wheel = p.state().wheel_contact;
+    if (pitch != 0.0) p.pitch_up(std::fabs(pitch), 0.5, pitch > 0.0, wheel);
+    const auto pose = p.state().pose;
+    const Eigen::Vector3d a = p.state().wheel_contact;
+    const double dx = 0.01 * static_cast<double>(rng() % 3);
+    const Eigen::Vector3d lift = a + Eigen::Vector3d(dx, 0.0, 0.01 + 0.04 * u(rng));
+    const Eigen::Vector3d land = p.wheel_on_ground(a.x() + 0.04 + 0.10 * u(rng));
+    const Eigen::Vector3d over(land.x(), land.y(), std::max(land.z(), lift.z()) + 0.005 + 0.035 * u(rng));
+    const double t0 = p.time(), d = 0.9;
+    p.wheel_to(lift, 0.2 * d);
+    p.wheel_to(over, 0.5 * d);
+    p.wheel_to(land, 0.3 * d);
+    if (!p.ok()) continue;  // out of Arm 1's reach
+    const arms::motion::Generated gen = p.finish();
+    ASSERT_TRUE(gen.ok());
+    arms::motion::Samplerd sampler(gen.scenario);
+    for (double w = 0.0; w <= 1.0 + 1e-12; w += 0.05) {
+      const double t = gen.scenario.start_time() + t0 + 0.2 * d + w * 0.5 * d;
+      const Eigen::Vector3d centre = arms::motion::KeyframeBuilder::to_ground(pose, sampler.sample(t).command.arm1.position);
+      const Eigen::Vector3d contact = centre - Eigen::Vector3d(0.0, 0.0, r);
+      const Eigen::Vector3d expected = BlockCrawl::wheel_across(pose, a, lift, over, land, w);
+      ASSERT_LT((contact - expected).norm(), 1e-9) << "trial " << trial << " w " << w;
+      off_line = std::max(off_line, (contact - (lift + w * (over - lift))).norm());
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(off_line, 0.005);
 }
 
 }  // namespace
