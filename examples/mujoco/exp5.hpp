@@ -102,6 +102,8 @@ class BlockCrawl {
 
   [[nodiscard]] Planner& planner() noexcept { return p_; }
   [[nodiscard]] bool ok() const noexcept { return ok_ && p_.ok(); }
+  //! The torso's nose-down yield (rad) the wheel's swings keep their clearance for (sag()); before planning.
+  void set_wheel_sag(double rad) noexcept { wheel_sag_ = rad; }
   [[nodiscard]] const std::string& message() const noexcept { return message_.empty() ? p_.message() : message_; }
 
   //! Arms 1-3 reach `st` on their nominal branches with kMargin from every limit (file comment).
@@ -548,6 +550,7 @@ class BlockCrawl {
   static constexpr double kLag = 0.015;           ///< m, wheel_options() prefers landings flat this far behind
   static constexpr double kClearance = 0.015;     ///< m, over the tops in a swing or a lift
   static constexpr double kSwingLift = 0.01;      ///< m, a swing's first lift, straight up
+  static constexpr double kWheelSag = 0.035;      ///< rad, the torso's nose-down yield a wheel swing allows (sag())
   static constexpr double kFootSwing = 0.6;       ///< s
   static constexpr double kWheelSwing = 0.9;      ///< s
   static constexpr double kLift = 0.5;            ///< s
@@ -592,6 +595,7 @@ class BlockCrawl {
     Eigen::Vector3d& p = which == 1 ? s.wheel_contact : which == 2 ? s.foot2 : s.foot3;
     p = land;
     if (!reachable(s)) return {};
+    const double xa = st.pose.x + axle(-st.pose.pitch).x();  // the passive wheels' axle, ground x
     for (double l = kSwingLift; l < 0.08; l += 0.005) {
       const Eigen::Vector3d lift = a + Eigen::Vector3d(dx, 0.0, l);
       bool off = true;  // the slanted lift itself clear of the blocks (rising from a rest)
@@ -612,7 +616,7 @@ class BlockCrawl {
         bool clear = true, reach = true;
         for (double w = 0.0; w <= 1.0 + 1e-9 && clear; w += 0.05) {
           const Eigen::Vector3d c = way(w);
-          clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift;
+          clear = c.z() + r >= f_.sphere_centre_z(c.x(), r) + 0.8 * kSwingLift + sag(which, c.x() - xa);
         }
         if (!clear) continue;
         // 8 points: at 4, on the straight line, the wheel's way bent Arm 1's theta11 to within
@@ -625,6 +629,17 @@ class BlockCrawl {
       }
     }
     return {};
+  }
+  //! How far (m) the wheel (`which` 1; the feet: 0) at `ahead` m ahead of the passive wheels' axle may sink
+  //! below its plan while it swings (docs/simulation.md, "The wheel's swing at the corner of the
+  //! ranges"): the torso then rests on the feet and the passive wheels, the centre of mass a little
+  //! behind the feet, so the feet carry about 0.83 of the weight and the hips hold it with the feet
+  //! 0.16 m ahead of them: 0.9 F quasi-statically at mass x1.2, F with the swing's dynamics. There the
+  //! legs yield and the torso pitches nose-down about the passive wheels' contact, by up to 0.026 rad
+  //! (measured); the wheel, carried by the torso, sinks by that pitch times its way ahead of the axle.
+  //! wheel_sag(): the pitch allowed (rad), kWheelSag unless set (build_exp5's fallbacks).
+  [[nodiscard]] double sag(int which, double ahead) const noexcept {
+    return which == 1 ? wheel_sag_ * std::max(ahead, 0.0) : 0.0;
   }
   //! The shortest time (s) in which contact `which` of `st` goes straight from `a` to `b`, at rest at
   //! both ends (the sampler's segment between two keyframes at which the contact is still: its monotone
@@ -715,6 +730,7 @@ class BlockCrawl {
   }
 
   Blocks f_;
+  double wheel_sag_ = kWheelSag;
   Planner p_;
   motion::RobotModel model_{};
   kinematics::WholeBody<double> body_;
@@ -758,10 +774,13 @@ inline bool build_exp5(const RunOptions& o, Experiment& e, std::string& error) {
   bool found = false;
   double joint_margin = 0.0;
   std::string why;
-  for (int pass = 0; pass < 4 && !found; ++pass) {
+  // Each with the wheel's clearance for the torso's yield (BlockCrawl::sag()) first, then half of it,
+  // then none (where the higher swings take Arm 1 within kSampledMargin of a limit).
+  for (int pass = 0; pass < 12 && !found; ++pass) {
     crawl = detail::BlockCrawl(field, stance);
+    crawl.set_wheel_sag(detail::BlockCrawl::kWheelSag * (pass < 4 ? 1.0 : pass < 8 ? 0.5 : 0.0));
     detail::BlockCrawl::Search search;
-    search.slanted = pass >= 2;
+    search.slanted = pass % 4 >= 2;
     found = detail::BlockCrawl::cross(crawl, field.x_end() + (pass % 2 == 0 ? 0.15 + 0.06 : 0.05), search);
     if (!found) continue;
     detail::BlockCrawl trial = crawl;  // finish() is called once: on a copy here
