@@ -570,7 +570,7 @@ class BlockCrawl {
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
   //! `lift`, straight to `top` over `land`, straight down onto it (Swing). The lowest lift, then the
   //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
-  //! sphere) stays 0.8 kSwingLift off the blocks along the slanted part and Arms 1-3 reach every point
+  //! sphere) stays 0.8 kSwingLift (the wheel: plus sag()) off the blocks along the slanted part and Arms 1-3 reach every point
   //! of the path (9 on the slanted part); lift NaN when none.
   [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
     return swing_path(p_.state(), which, land);

@@ -50,10 +50,15 @@ else()
   arms_sim_test(exp7 run --experiment exp7)  # the whole 98 s course: 10-13 s on an idle 2-core machine
   # The corner of its ranges at the low friction (the step-up, the lawn and the way back slipped there).
   arms_sim_test(exp7_friction_low run --experiment exp7 --friction 0.5 --slope-deg 10 --mass-scale 1.2)
-  # The crawl until the torso is past the field's far edge and the 2 cm beyond (at 88.8 s of the 103.3 s
+  # The crawl until the torso is past the field's far edge and the 2 cm beyond (at 104.8 s of the 125.4 s
   # plan), at mass x1.1: open loop the torso lagged its plan by up to 3.5 cm and stopped short at 0.93 m
   # (tilt 18 deg); closed on the pose estimate (crawl_feedback.hpp) it crosses.
-  arms_sim_test(exp5 run --experiment exp5 --duration 90 --mass-scale 1.1)
+  arms_sim_test(exp5 run --experiment exp5 --duration 106 --mass-scale 1.1)
+  # The corner of both ranges, mass x1.2 with friction 1.2, through the wheel's first swing (about 3 s):
+  # with the hips at F the torso pitched nose-down 0.026 rad and the wheel, planned 8 mm over the first
+  # block, clipped its front edge and pushed the torso back 10 cm on its passive wheels (0.05 m for 0.10 m
+  # at 8 s); the swing's clearance for that yield (BlockCrawl::sag()) keeps it off.
+  arms_sim_test(exp5_heavy_grippy run --experiment exp5 --duration 8 --mass-scale 1.2 --friction 1.2)
   # The paper's trajectory mode through the first 30 s and their touch-downs (about 6 s): with the
   # feet's swings planned faster than the joints' acceleration limit the reference overshot each and rang,
   # and by 30 s the run was off its plan (3.2 m for 0.39 m: the torso rolled back at 21 s).
