@@ -570,8 +570,8 @@ class BlockCrawl {
   //! A swing of `which` (1: the wheel, 2, 3: the feet) from its present point to `land`: straight up by
   //! `lift`, straight to `top` over `land`, straight down onto it (Swing). The lowest lift, then the
   //! lowest top (5 mm steps from kSwingLift, from 5 mm over the higher end) at which the contact (a
-  //! sphere) stays 0.8 kSwingLift (the wheel: plus sag()) off the blocks along the slanted part and Arms 1-3 reach every point
-  //! of the path (9 on the slanted part); lift NaN when none.
+  //! sphere) stays 0.8 kSwingLift (the wheel: plus sag()) off the blocks along the slanted part and
+  //! Arms 1-3 reach every point of the path (9 on the slanted part); lift NaN when none.
   [[nodiscard]] Swing swing_path(int which, const Eigen::Vector3d& land) const {
     return swing_path(p_.state(), which, land);
   }
@@ -630,14 +630,14 @@ class BlockCrawl {
     }
     return {};
   }
-  //! How far (m) the wheel (`which` 1; the feet: 0) at `ahead` m ahead of the passive wheels' axle may sink
-  //! below its plan while it swings (docs/simulation.md, "The wheel's swing at the corner of the
+  //! How far (m) the wheel (`which` 1; the feet: 0) at `ahead` m ahead of the passive wheels' axle may
+  //! sink below its plan while it swings (docs/simulation.md, "The wheel's swing at the corner of the
   //! ranges"): the torso then rests on the feet and the passive wheels, the centre of mass a little
   //! behind the feet, so the feet carry about 0.83 of the weight and the hips hold it with the feet
   //! 0.16 m ahead of them: 0.9 F quasi-statically at mass x1.2, F with the swing's dynamics. There the
   //! legs yield and the torso pitches nose-down about the passive wheels' contact, by up to 0.026 rad
   //! (measured); the wheel, carried by the torso, sinks by that pitch times its way ahead of the axle.
-  //! wheel_sag(): the pitch allowed (rad), kWheelSag unless set (build_exp5's fallbacks).
+  //! The pitch allowed is kWheelSag unless set_wheel_sag() set another (build_exp5's fallbacks).
   [[nodiscard]] double sag(int which, double ahead) const noexcept {
     return which == 1 ? wheel_sag_ * std::max(ahead, 0.0) : 0.0;
   }
