@@ -248,12 +248,15 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
     const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
     bool found = false;
     BlockCrawl crawl(field, stance);
-    for (const double end : {0.21, 0.05}) {
-      if (found) break;
-      crawl = BlockCrawl(field, stance);
-      BlockCrawl::Search search;
-      search.slanted = true;
-      found = BlockCrawl::cross(crawl, field.x_end() + end, search);
+    for (const double sag : {1.0, 0.5, 0.0}) {  // the wheel's clearance for the torso's yield, as build_exp5
+      for (const double end : {0.21, 0.05}) {
+        if (found) break;
+        crawl = BlockCrawl(field, stance);
+        crawl.set_wheel_sag(sag * BlockCrawl::kWheelSag);
+        BlockCrawl::Search search;
+        search.slanted = true;
+        found = BlockCrawl::cross(crawl, field.x_end() + end, search);
+      }
     }
     ASSERT_TRUE(found) << "seed " << seed << " H " << h << ": " << crawl.message();
     arms::mujoco::Experiment e;
