@@ -282,6 +282,11 @@ TEST(BlockLayout, Exp5PlansKeepTheirJointsOffTheLimitsBetweenKeyframes) {
     const auto seed = static_cast<std::int64_t>(pick() >> 1);
     layouts.emplace_back(seed, 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick));
   }
+#ifdef ARMS_SANITIZED_BUILD
+  // Under the sanitizers (they look for memory and undefined-behaviour faults, not for more layouts):
+  // the first layout only (255 s for the four there). The Release build checks all four.
+  layouts.resize(1);
+#endif
   const arms::motion::RobotModel model;
   const arms::kinematics::WheelArmd a1(model.body.arm1);
   const arms::kinematics::LegArmd a2(model.body.arm2), a3(model.body.arm3);
