@@ -109,7 +109,6 @@ class RobotTrajectory {
     start_branch(3, arm4_.ik(arm4_.fk(q4), q4));
   }
 
-
   [[nodiscard]] const RobotConfigResult& config() const noexcept { return config_; }
   [[nodiscard]] const Parameters& parameters() const noexcept { return p_; }
   //! The latest frame (sequence 0: the start, both references at the start angles).
