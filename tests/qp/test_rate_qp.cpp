@@ -17,6 +17,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "arms/detail/exact_compare.hpp"
 #include "arms/qp/rate_qp.hpp"
@@ -821,52 +822,112 @@ TEST(RateQp, BackwardPassForThreeIsTheGeneralPassBitForBit) {
   check_backward3_is_general<float>(arms::test::scaled(20000), arms::test::kSeed + 42);
 }
 
-// The N = 3 hard path handed the differences (detail::solve_modified3, solve()'s in double) against the
-// general entry (detail::solve_modified, which forms them again from the problem, solve()'s in float), bit
-// for bit: phi, the active rows and the status, and solve() against both, in double and float, on random
-// and degenerate instances. The oracle tests above check the answer; this one checks that the entries are
-// the same computation.
+// The N = 3 hard path (detail::solve3_from: u_0 from the signs of G_0' at the bounds of I(p), or inside from
+// its regimes; the forward pass with it) against the dynamic programme read backwards (detail::solve_dp: m_0
+// from the scan of G_0', then the forward pass), through every entry that reaches it (solve(),
+// solve_modified3 with the differences handed over, solve_first with the constants formed once), in double
+// and float. Three sets: random and degenerate instances, and instances made so that m_0 lies within a few
+// ulps of a bound of I(p), where the two decide "at the bound" or "inside" from different roundings. The
+// entries must agree with each other bit for bit. The two computations reach the same optimum by different
+// roundings: they must agree to 16 ulps of the angle scale with the same status, and an instance where they
+// part must agree with the brute-force oracle (agrees_with_oracle; in float: every row holds).
 template <typename Scalar>
-void check_solve3_is_general_entry(long count, std::uint64_t seed) {
+Problem<Scalar, 3> cast_problem(const Problem<double, 3>& d) {
+  Problem<Scalar, 3> q;
+  for (int h = 0; h < 3; ++h) {
+    q.command[idx(h)] = static_cast<Scalar>(d.command[idx(h)]);
+    q.weight[idx(h)] = static_cast<Scalar>(d.weight[idx(h)]);
+  }
+  q.ref1 = static_cast<Scalar>(d.ref1);
+  q.ref2 = static_cast<Scalar>(d.ref2);
+  q.step_min = static_cast<Scalar>(d.step_min);
+  q.step_max = static_cast<Scalar>(d.step_max);
+  q.curvature_min = static_cast<Scalar>(d.curvature_min);
+  q.curvature_max = static_cast<Scalar>(d.curvature_max);
+  return q;
+}
+
+//! `q` with ref2 moved so that a bound of I(p) (hi0 = p + curvature_max, or lo0 = p + curvature_min) lies
+//! within a few ulps of the programme's m_0, the minimiser of G_0 over the velocity bounds.
+template <typename Scalar>
+Problem<Scalar, 3> near_tie(Problem<Scalar, 3> q, std::mt19937_64& rng) {
+  std::array<Scalar, 3> m{};
+  qp::detail::backward3(qp::detail::differences(q), q.weight, q.step_min, q.step_max, q.curvature_min,
+                        q.curvature_max, m);
+  const Scalar bound = pick(rng, 2) == 0 ? q.curvature_max : q.curvature_min;
+  q.ref2 = q.ref1 - (m[0] - bound);  // p = m_0 - bound to rounding
+  for (int k = pick(rng, 9) - 4; k != 0; k += (k > 0 ? -1 : 1)) {
+    q.ref2 = std::nextafter(q.ref2, k > 0 ? std::numeric_limits<Scalar>::infinity() : -std::numeric_limits<Scalar>::infinity());
+  }
+  return q;
+}
+
+template <typename Scalar>
+bool same_bits(const Solution<Scalar, 3>& a, const Solution<Scalar, 3>& b) {
+  for (int h = 0; h < 3; ++h) {
+    if (!arms::detail::exactly_equal(a.phi[idx(h)], b.phi[idx(h)]) ||
+        std::signbit(a.phi[idx(h)]) != std::signbit(b.phi[idx(h)])) {
+      return false;
+    }
+  }
+  return a.active_rows == b.active_rows && a.status == b.status;
+}
+
+template <typename Scalar>
+void check_hard_path_is_the_programme(long count, std::uint64_t seed, std::uint64_t set, long& parted, Real& max_gap) {
   std::mt19937_64 rng(seed);
   long modified = 0;
+  Tally tally;
   for (long n = 0; n < count; ++n) {
-    const Problem<double, 3> d = n % 2 == 0 ? random_problem<3>(rng) : degenerate_problem<3>(rng);
-    qp::RateQpProblem<Scalar, 3> q;
-    for (int h = 0; h < 3; ++h) {
-      q.command[idx(h)] = static_cast<Scalar>(d.command[idx(h)]);
-      q.weight[idx(h)] = static_cast<Scalar>(d.weight[idx(h)]);
-    }
-    q.ref1 = static_cast<Scalar>(d.ref1);
-    q.ref2 = static_cast<Scalar>(d.ref2);
-    q.step_min = static_cast<Scalar>(d.step_min);
-    q.step_max = static_cast<Scalar>(d.step_max);
-    q.curvature_min = static_cast<Scalar>(d.curvature_min);
-    q.curvature_max = static_cast<Scalar>(d.curvature_max);
-    const qp::RateQpSolution<Scalar, 3> s = qp::solve(q);
+    const Problem<double, 3> d = (set == 0) ? random_problem<3>(rng) : degenerate_problem<3>(rng);
+    Problem<Scalar, 3> q = cast_problem<Scalar>(d);
+    if (set == 2) q = near_tie(q, rng);
+    const Solution<Scalar, 3> s = qp::solve(q);
     if (s.status == qp::RateQpStatus::kUnmodified) continue;
     ++modified;
-    const qp::RateQpSolution<Scalar, 3> general = qp::detail::solve_modified(q);
+    // The entries: one computation.
     const std::array<Scalar, 3> diff = qp::detail::differences(q);
-    const qp::RateQpSolution<Scalar, 3> handed =
-        qp::detail::solve_modified3(q, diff[0], diff[1], diff[2], q.ref1 - q.ref2);
-    for (const qp::RateQpSolution<Scalar, 3>* x : {&s, &handed}) {
-      ASSERT_EQ(x->status, general.status) << "instance " << n << "\n" << describe(d);
-      ASSERT_EQ(x->active_rows, general.active_rows) << "instance " << n << "\n" << describe(d);
-      for (int h = 0; h < 3; ++h) {
-        ASSERT_TRUE(arms::detail::exactly_equal(x->phi[idx(h)], general.phi[idx(h)]) &&
-                    std::signbit(x->phi[idx(h)]) == std::signbit(general.phi[idx(h)]))
-            << "instance " << n << ", phi_" << h << ": " << x->phi[idx(h)] << " vs " << general.phi[idx(h)] << "\n"
-            << describe(d);
-      }
+    const Solution<Scalar, 3> handed = qp::detail::solve_modified3(q, diff[0], diff[1], diff[2], q.ref1 - q.ref2);
+    const qp::detail::RateQpFirst<Scalar> first = qp::solve_first(q, qp::detail::Rate3Constants<Scalar>(q));
+    ASSERT_TRUE(same_bits(s, handed)) << "instance " << n << "\n" << describe(q);
+    ASSERT_TRUE(arms::detail::exactly_equal(first.phi0, s.phi[0]) && first.active_rows == s.active_rows &&
+                first.status == s.status)
+        << "instance " << n << "\n" << describe(q);
+    // The programme.
+    const Solution<Scalar, 3> dp = qp::detail::solve_dp(q);
+    if (same_bits(s, dp)) continue;
+    ++parted;
+    const Real ulp = static_cast<Real>(std::numeric_limits<Scalar>::epsilon()) * oracle::angle_scale(q);
+    for (int h = 0; h < 3; ++h) {
+      const Real gap = std::fabs(static_cast<Real>(s.phi[idx(h)]) - static_cast<Real>(dp.phi[idx(h)]));
+      max_gap = std::max(max_gap, gap / ulp);
+      ASSERT_LE(gap, 16 * ulp) << "instance " << n << ", phi_" << h << ": " << s.phi[idx(h)] << " vs the programme's "
+                               << dp.phi[idx(h)] << "\n" << describe(q);
+    }
+    ASSERT_EQ(s.status, dp.status) << "instance " << n << "\n" << describe(q);
+    if constexpr (std::is_same_v<Scalar, double>) {
+      ASSERT_TRUE(agrees_with_oracle(q, {kDoubleTolerance, false}, tally)) << "instance " << n << ": " << describe(q);
+    } else {
+      ASSERT_TRUE(satisfies_rows(q, s)) << "instance " << n << ": " << describe(q);
     }
   }
   EXPECT_GT(modified, count / 4);  // the comparison ran on the hard path, not only on the fast one
 }
 
-TEST(RateQp, HardPathForThreeIsTheGeneralEntryBitForBit) {
-  check_solve3_is_general_entry<double>(arms::test::scaled(20000), arms::test::kSeed + 43);
-  check_solve3_is_general_entry<float>(arms::test::scaled(20000), arms::test::kSeed + 44);
+TEST(RateQp, HardPathForThreeIsTheDynamicProgramme) {
+  const char* names[] = {"random", "degenerate", "m_0 at a bound of I(p)"};
+  for (std::uint64_t set = 0; set < 3; ++set) {
+    long parted_double = 0;
+    long parted_float = 0;
+    Real gap_double = 0;
+    Real gap_float = 0;
+    const long count = arms::test::scaled(20000);
+    check_hard_path_is_the_programme<double>(count, arms::test::kSeed + 43 + 10 * set, set, parted_double, gap_double);
+    check_hard_path_is_the_programme<float>(count, arms::test::kSeed + 44 + 10 * set, set, parted_float, gap_float);
+    std::cout << "[  stats   ] " << names[set] << ": not the programme's bits in " << parted_double << " (double, at most "
+              << static_cast<double>(gap_double) << " ulps of the scale) and " << parted_float << " (float, "
+              << static_cast<double>(gap_float) << " ulps) of " << count << " instances\n";
+  }
 }
 
 // The forward pass's packed row tests (detail::RowTester) against the portable

@@ -41,16 +41,32 @@
 //! hold to rounding): the tests compare it with a brute-force enumeration of
 //! all active sets in the original e-variables.
 //!
-//! ## Bounded work per call (N = 3, the trajectory modifier's horizon)
+//! ## N = 3, the trajectory modifier's horizon: the programme read forwards
+//! u_0 is confined to I_0 = I(p) = [lo0, hi0] (the rows of h = 0 given the
+//! last step p), and the optimal u_0 minimises the convex G_0 over it. So it
+//! is hi0 when G_0'(hi0) <= 0, lo0 when G_0'(lo0) >= 0, and the root of G_0'
+//! otherwise; and G_0' at a point is the forward pass from that point
+//! (detail::solve3_from). The QP bends a command mostly because an
+//! acceleration row binds at once, and then u_0 is at a bound of I_0: one or
+//! two evaluations of G_0' (each a forward pass, which is then the answer's)
+//! replace building and scanning its up to 5 pieces. Inside I_0 the root is
+//! on one of at most three lines that the evaluations identify
+//! (detail::inside3). The same optimum as the backward reading, by other
+//! roundings: the tests hold the two to 16 ulps of the angle scale (they part
+//! by at most 1.5 ulps, on about 1 instance in 10^4) and both to the
+//! brute-force oracle.
+//!
+//! ## Bounded work per call (N = 3)
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
-//! Otherwise: 3 divisions (one per minimiser, after its piece is chosen,
-//! detail::backward3), at most 2 + 4 piece tests (G_1' has at most 3 pieces,
-//! G_0' at most 5), and the forward pass of 3 clamps with 12 row checks
-//! (packed, two or four at a time, where SSE2 is there: detail::RowTester). The
-//! backward pass of N = 3 has no loop; no loop runs more than 3 times;
-//! nothing depends on the history. Counted per call on the realistic,
-//! busy and worst streams by benchmarks/bench_instructions.cpp (the README's
-//! instruction table).
+//! Otherwise: m_2 and m_1 (2 divisions, at most 2 piece tests,
+//! detail::Backward3), at most 3 evaluations of G_0' (6 clamps and 3 products
+//! each) and 1 division, and the 12 row checks (packed, two or four at a
+//! time, where SSE2 is there: detail::RowTester). An infeasible start (only
+//! from an invalid state) takes the backward reading instead: 3 divisions, at
+//! most 2 + 4 piece tests and a forward pass of 3 clamps. No loop runs more
+//! than 3 times; nothing depends on the history. Counted per call on the
+//! README's streams by benchmarks/bench_instructions.cpp (its instruction
+//! table).
 //!
 //! Facts of the per-joint contract that this solver keeps bit-exact:
 //!  * if e = 0 is feasible the answer is e = 0 and phi_h == c_h to the last
@@ -324,7 +340,8 @@ template <typename Scalar>
 //! of the forward pass's 12 row tests.
 template <typename Scalar>
 struct RowTester {
-  Scalar vl, vh, al, ah, v_scale;
+  Scalar vl{}, vh{}, al{}, ah{}, v_scale{};
+  RowTester() noexcept = default;
   RowTester(Scalar vl_, Scalar vh_, Scalar al_, Scalar ah_, Scalar v_scale_) noexcept
       : vl(vl_), vh(vh_), al(al_), ah(ah_), v_scale(v_scale_) {}
   [[nodiscard]] std::uint32_t bits(Scalar u, Scalar a, Scalar a_scale) const noexcept {
@@ -335,7 +352,8 @@ struct RowTester {
 #if defined(ARMS_QP_SSE2_ROWS)
 template <>
 struct RowTester<double> {
-  __m128d v_bounds, a_bounds, v_scale;
+  __m128d v_bounds{}, a_bounds{}, v_scale{};
+  RowTester() noexcept = default;
   RowTester(double vl, double vh, double al, double ah, double scale) noexcept
       : v_bounds(_mm_set_pd(vh, vl)), a_bounds(_mm_set_pd(ah, al)), v_scale(_mm_set1_pd(scale)) {}
   [[nodiscard]] std::uint32_t bits(double u, double a, double a_scale) const noexcept {
@@ -350,8 +368,9 @@ struct RowTester<double> {
 
 template <>
 struct RowTester<float> {
-  __m128 bounds;
-  float v_scale;
+  __m128 bounds{};
+  float v_scale{};
+  RowTester() noexcept = default;
   RowTester(float vl, float vh, float al, float ah, float scale) noexcept
       : bounds(_mm_set_ps(ah, al, vh, vl)), v_scale(scale) {}
   [[nodiscard]] std::uint32_t bits(float u, float a, float a_scale) const noexcept {
@@ -361,6 +380,19 @@ struct RowTester<float> {
   }
 };
 #endif
+
+//! The rows of one step u after `previous` (its four bits, RowKind order), as
+//! every forward pass reports them: a row is active when it holds to 4 ulps
+//! of the quantities involved (the velocity rows' scale is the row tester's,
+//! the acceleration rows' 4 eps max(|u|, |previous|, a_bound)). At a kink two
+//! rows bind in exact arithmetic, but a clamp picks one of two values that
+//! differ only by rounding.
+template <typename Scalar>
+[[nodiscard, gnu::always_inline]] inline std::uint32_t step_rows(const RowTester<Scalar>& tester, Scalar u,
+                                                                 Scalar previous, Scalar a_bound) noexcept {
+  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
+  return tester.bits(u, u - previous, kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound));
+}
 
 //! N = 3, specialised: the same pieces, tests and clamps as the general
 //! backward pass (argmin, shift_and_add, argmin_shifted), formed by the same
@@ -379,29 +411,28 @@ struct RowTester<float> {
 //! the hard path).
 //! Bounded work: 3 divisions, at most 2 + 4 piece tests, no loop.
 template <typename Scalar>
-[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
-                                             Scalar vl, Scalar vh, Scalar al, Scalar ah,
-                                             std::array<Scalar, 3>& m) noexcept {
+class Backward3 {
+ public:
+  //! m_2, m_1 and the pieces of G_1' from the commands' differences d1, d2
+  //! (no theta_ref in them).
+  //! side_slope = w2 + w1 and flat_slope = 0 + w1 are G_1''s slopes (the
+  //! general pass's expressions; they depend on the weights only).
+  [[gnu::always_inline]] Backward3(Scalar d1, Scalar d2, Scalar w1, Scalar w2, Scalar side_slope, Scalar flat_slope,
+                                   Scalar vl_, Scalar vh_, Scalar al_, Scalar ah_) noexcept
+      : vl(vl_), vh(vh_), al(al_), ah(ah_) {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
-  const Scalar w0 = weight[0];
-  const Scalar w1 = weight[1];
-  const Scalar w2 = weight[2];
-  const Scalar wd0 = w0 * d[0];
-  const Scalar wd1 = w1 * d[1];
+  const Scalar wd1 = w1 * d1;
   // G_2' (one piece) and its minimiser (argmin of one piece: max with -inf
   // and min with +inf leave the root as it is).
-  const Scalar o2 = -w2 * d[2];
+  const Scalar o2 = -w2 * d2;
   const Scalar u2 = -o2 / w2;
-  const Scalar m2 = std::min(std::max(u2, vl), vh);
-  m[2] = m2;
+  m2 = std::min(std::max(u2, vl), vh);
   // G_1' as shift_and_add lays it out: pieces [left, flat, right] with starts
   // [-inf, m2 - ah, m2 - al], less the far branch when m_2 was clamped (then
   // the flat piece starts at -inf when it comes first).
   const bool has_left = !(u2 < vl);
   const bool has_right = !(u2 > vh);
-  const Scalar side_slope = w2 + w1;
   const Scalar left_offset = (o2 + w2 * ah) - wd1;
-  const Scalar flat_slope = Scalar(0) + w1;
   const Scalar flat_offset = Scalar(0) - wd1;
   const Scalar right_offset = (o2 + w2 * al) - wd1;
   const Scalar left_end = m2 - ah;  // the flat piece's start after a left piece
@@ -409,7 +440,6 @@ template <typename Scalar>
   const Scalar flat_start = has_left ? left_end : -kInf;
   // argmin(G_1'): the first piece whose half-derivative is >= 0 at its end
   // (the last piece has no end and is never tested).
-  Scalar u1;
   {
     Scalar slope = flat_slope;
     Scalar offset = flat_offset;
@@ -431,21 +461,30 @@ template <typename Scalar>
     }
     u1 = std::min(std::max(-offset / slope, start), end);
   }
-  const Scalar m1 = std::min(std::max(u1, vl), vh);
-  m[1] = m1;
+  m1 = std::min(std::max(u1, vl), vh);
   // G_1' as three pieces P0, P1, P2 with starts -inf, s1, s2. When m_2 was
   // clamped G_1' has two pieces, and P2 is a phantom that starts at +inf: the
   // scan below never generates it on the left (+inf < m1 fails), and on the
   // right the pending piece is tested at +inf - al = +inf, which every piece
   // passes (slopes > 0), so the scan ends exactly where the two-piece scan
   // ends, with root_in(+inf).
-  const bool three = has_left && has_right;
-  const Scalar p0_slope = has_left ? side_slope : flat_slope;
-  const Scalar p0_offset = has_left ? left_offset : flat_offset;
-  const Scalar p1_slope = has_left ? flat_slope : side_slope;
-  const Scalar p1_offset = has_left ? flat_offset : right_offset;
-  const Scalar s1 = has_left ? left_end : right_start;
-  const Scalar s2 = three ? right_start : kInf;
+  // (formed in m0(), which alone needs them: a caller that needs only m_1 and m_2 does not form them)
+  g1_ = {has_left, has_right, side_slope, left_offset, flat_slope, flat_offset, right_offset, left_end, right_start};
+  }
+
+  //! m_0 = argmin over [vl, vh] of G_0, G_0'(u) = w0 (u - d0) + V_1'(u), wd0 = w0 d0.
+  [[nodiscard, gnu::always_inline]] Scalar m0(Scalar w0, Scalar wd0) const noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  const bool has_left = g1_.has_left;
+  const bool three = g1_.has_left && g1_.has_right;
+  const Scalar side_slope = g1_.side_slope;
+  const Scalar right_offset = g1_.right_offset;
+  const Scalar p0_slope = has_left ? side_slope : g1_.flat_slope;
+  const Scalar p0_offset = has_left ? g1_.left_offset : g1_.flat_offset;
+  const Scalar p1_slope = has_left ? g1_.flat_slope : side_slope;
+  const Scalar p1_offset = has_left ? g1_.flat_offset : right_offset;
+  const Scalar s1 = has_left ? g1_.left_end : g1_.right_start;
+  const Scalar s2 = three ? g1_.right_start : kInf;
   // argmin(G_0') as argmin_shifted scans it: the pending piece (generated,
   // its end not yet known) is tested once the next piece's start is known.
   Scalar pending_start = Scalar(0);
@@ -518,7 +557,30 @@ template <typename Scalar>
     end = kInf;
   } while (false);
   const Scalar u0 = std::min(std::max(-pending_offset / pending_slope, pending_start), end);
-  m[0] = std::min(std::max(u0, vl), vh);
+  return std::min(std::max(u0, vl), vh);
+  }
+
+  Scalar m2;  ///< argmin over [vl, vh] of G_2
+  Scalar u1;  ///< argmin of G_1 over the real line
+  Scalar m1;  ///< argmin over [vl, vh] of G_1
+
+ private:
+  Scalar vl, vh, al, ah;
+  // G_1' as pieces P0, P1, P2 (slope, offset) from -inf, s1, s2 (s2 = +inf when it has two).
+  struct PiecesOfG1 {
+    bool has_left, has_right;
+    Scalar side_slope, left_offset, flat_slope, flat_offset, right_offset, left_end, right_start;
+  } g1_;
+};
+
+//! backward3: m = (m_0, m_1, m_2) of detail::backward for N = 3, bit for bit.
+template <typename Scalar>
+[[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
+                                             Scalar vl, Scalar vh, Scalar al, Scalar ah,
+                                             std::array<Scalar, 3>& m) noexcept {
+  const Backward3<Scalar> tail(d[1], d[2], weight[1], weight[2], weight[2] + weight[1], Scalar(0) + weight[1], vl, vh,
+                               al, ah);
+  m = {tail.m0(weight[0], weight[0] * d[0]), tail.m1, tail.m2};
 }
 
 //! The targets in first differences, d_0 = c_0 - ref1, d_h = c_h - c_{h-1}:
@@ -556,10 +618,7 @@ template <typename Scalar, std::size_t N>
     backward(d, problem.weight, vl, vh, al, ah, m);
   }
 
-  // Forward pass: u_h = clamp(m_h, I(u_{h-1})). A row is reported active when
-  // it holds with equality to rounding (4 ulps of the quantities involved):
-  // at a kink two rows bind in exact arithmetic, but max(vl, u + al) picks one
-  // of two values that differ only by rounding.
+  // Forward pass: u_h = clamp(m_h, I(u_{h-1})), its rows as step_rows reports them.
   constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
   const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
   const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
@@ -586,15 +645,196 @@ template <typename Scalar, std::size_t N>
     } else {
       u = std::min(std::max(mh, lo), hi);
     }
-    const Scalar a = u - previous;
-    const Scalar a_scale = kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
-    rows |= row_tester.bits(u, a, a_scale) << static_cast<unsigned>(4 * h);
+    rows |= step_rows(row_tester, u, previous, a_bound) << static_cast<unsigned>(4 * h);
     phi_prev = phi_prev + u;
     solution.phi[static_cast<std::size_t>(h)] = phi_prev;
     previous = u;
   }
   solution.active_rows = rows;
   solution.status = status;
+  return solution;
+}
+
+//! What the N = 3 hard path takes of a problem besides its commands and
+//! references: the bounds, the weights and what is formed from them alone, by
+//! the expressions the general pass uses (so the same bits). Formed once per
+//! configuration by the trajectory modifier, or per call by solve().
+template <typename Scalar>
+struct Rate3Constants {
+  Scalar vl{}, vh{}, al{}, ah{};  ///< step_min, step_max, curvature_min, curvature_max
+  Scalar w0{}, w1{}, w2{};        ///< the weights
+  Scalar side_slope{};            ///< w2 + w1
+  Scalar flat_slope{};            ///< 0 + w1
+  Scalar a_bound{};               ///< max(|al|, |ah|), the acceleration rows' scale floor
+  Scalar slope_held1{};           ///< w0 + w1, G_0''s slope where u_1 is held and u_2 free
+  Scalar slope_held2{};           ///< w0 + (w1 + w2), where both are held
+  RowTester<Scalar> row_tester{}; ///< the row tests, with v_scale = 4 eps max(|vl|, |vh|)
+
+  Rate3Constants() noexcept = default;
+  [[gnu::always_inline]] explicit Rate3Constants(const RateQpProblem<Scalar, 3>& problem) noexcept
+      : vl(problem.step_min),
+        vh(problem.step_max),
+        al(problem.curvature_min),
+        ah(problem.curvature_max),
+        w0(problem.weight[0]),
+        w1(problem.weight[1]),
+        w2(problem.weight[2]),
+        side_slope(problem.weight[2] + problem.weight[1]),
+        flat_slope(Scalar(0) + problem.weight[1]),
+        a_bound(std::max(std::fabs(problem.curvature_min), std::fabs(problem.curvature_max))),
+        slope_held1(problem.weight[0] + problem.weight[1]),
+        slope_held2(problem.weight[0] + (problem.weight[1] + problem.weight[2])),
+        row_tester(problem.step_min, problem.step_max, problem.curvature_min, problem.curvature_max,
+                   Scalar(4) * std::numeric_limits<Scalar>::epsilon() *
+                       std::max(std::fabs(problem.step_min), std::fabs(problem.step_max))) {}
+};
+
+//! G_0'(x)/2 at a point x of I_0 and the optimal u_1, u_2 from it (solve3_from).
+template <typename Scalar>
+struct Forward3 {
+  Scalar slope_sign;  ///< G_0'(x)/2
+  Scalar u1, u2;      ///< z1 = clamp(m1, x + al, x + ah), z2 = clamp(m2, z1 + al, z1 + ah)
+};
+
+//! One evaluation (solve3_from's comment): 6 clamps and additions, 3 products.
+template <typename Scalar>
+[[nodiscard, gnu::always_inline]] inline Forward3<Scalar> forward3(Scalar x, Scalar m1, Scalar m2, Scalar d0, Scalar d1,
+                                                                  Scalar d2, const Rate3Constants<Scalar>& k) noexcept {
+  const Scalar z1 = std::min(std::max(m1, x + k.al), x + k.ah);
+  const Scalar z2 = std::min(std::max(m2, z1 + k.al), z1 + k.ah);
+  const Scalar v2 = (z2 == m2) ? Scalar(0) : k.w2 * (z2 - d2);
+  const Scalar v1 = (z1 == m1) ? Scalar(0) : k.w1 * (z1 - d1) + v2;
+  return {k.w0 * (x - d0) + v1, z1, z2};
+}
+
+//! u_0 inside I_0 = [lo0, hi0]: the root of G_0', which is < 0 at lo0 and > 0
+//! at hi0 (`at_lo`, `at_hi`: its values there and the optimal u_1, u_2). G_0'
+//! is piecewise linear and nondecreasing, with upward jumps where a minimiser
+//! was clamped; its pieces are the *regimes* of the forward pass: which of
+//! u_1 = x + ah (A), m1 (free) or x + al (B) holds and, when u_1 is held,
+//! which of u_2 = u_1 + ah, m2 or u_1 + al. As x grows the regimes come in the
+//! order AA, AF, AB, free, BA, BF, BB (x + ah and x + al pass m1, then u_1 + ah
+//! and u_1 + al pass m2), each a line with slope w0 + [u_1 held] (w1 + [u_2
+//! held] w2). A held regime spans at most ah - al, the width of the free one,
+//! and I_0 spans at most ah - al too; so between the regime at lo0 (which ends
+//! at b1) and the one at hi0 (which starts at b2 >= b1) lies at most one more,
+//! found at their midpoint. The root is on the first of these lines that
+//! reaches 0 within its span, or at a jump between two of them. Bounded work:
+//! at most one more evaluation of G_0' and 1 division; no loop.
+template <typename Scalar>
+[[gnu::always_inline]] inline Scalar inside3(const Forward3<Scalar>& at_hi, const Forward3<Scalar>& at_lo, Scalar lo0,
+                                             Scalar hi0, Scalar m1, Scalar m2, Scalar d0, Scalar d1, Scalar d2,
+                                             const Rate3Constants<Scalar>& k) noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  const Scalar al = k.al;
+  const Scalar ah = k.ah;
+  const auto slope = [&](const Forward3<Scalar>& f) noexcept {
+    return f.u1 == m1 ? k.w0 : (f.u2 == m2 ? k.slope_held1 : k.slope_held2);
+  };
+  // Where the regime at lo0 ends.
+  Scalar b1;
+  if (at_lo.u1 == m1) {
+    b1 = m1 - al;
+  } else if (at_lo.u1 < m1) {  // A
+    b1 = std::min(m1 - ah, at_lo.u2 < m2 ? m2 - (ah + ah) : (at_lo.u2 == m2 ? m2 - (ah + al) : kInf));
+  } else {  // B
+    b1 = at_lo.u2 < m2 ? m2 - (ah + al) : (at_lo.u2 == m2 ? m2 - (al + al) : kInf);
+  }
+  const Scalar slope_lo = slope(at_lo);
+  if (b1 >= hi0 || at_lo.slope_sign + slope_lo * (b1 - lo0) >= Scalar(0)) {
+    // On the line at lo0, before it ends.
+    return std::min(std::max(lo0 - at_lo.slope_sign / slope_lo, lo0), std::min(b1, hi0));
+  }
+  // Where the regime at hi0 starts.
+  Scalar b2;
+  if (at_hi.u1 == m1) {
+    b2 = m1 - ah;
+  } else if (at_hi.u1 < m1) {  // A
+    b2 = at_hi.u2 < m2 ? -kInf : (at_hi.u2 == m2 ? m2 - (ah + ah) : m2 - (ah + al));
+  } else {  // B
+    b2 = std::max(m1 - al, at_hi.u2 < m2 ? -kInf : (at_hi.u2 == m2 ? m2 - (ah + al) : m2 - (al + al)));
+  }
+  b1 = std::max(b1, lo0);
+  b2 = std::min(std::max(b2, b1), hi0);
+  if (b2 > b1) {
+    // One more regime on (b1, b2): its line, from its midpoint.
+    const Scalar mid = b1 + (b2 - b1) / Scalar(2);
+    const Forward3<Scalar> at_mid = forward3(mid, m1, m2, d0, d1, d2, k);
+    const Scalar slope_mid = slope(at_mid);
+    if (at_mid.slope_sign + slope_mid * (b2 - mid) >= Scalar(0)) {
+      return std::min(std::max(mid - at_mid.slope_sign / slope_mid, b1), b2);
+    }
+  }
+  // On the line at hi0, from where it starts (a root before that is the jump at b2).
+  return std::min(std::max(hi0 - at_hi.slope_sign / slope(at_hi), b2), hi0);
+}
+
+//! The N = 3 hard path (the fast path has failed), from the first differences
+//! d and p = ref1 - ref2. Exact (the KKT conditions to rounding), by the
+//! dynamic programme of the file comment read forwards:
+//!
+//!  * u_0 ranges over I_0 = [lo0, hi0] = I(p), and the optimal u_0 minimises
+//!    the convex G_0 over it: it is hi0 when G_0'(hi0) <= 0, lo0 when
+//!    G_0'(lo0) >= 0, and m_0 (inside) otherwise;
+//!  * G_0' at a point x is the forward pass from x: with z1 = clamp(m1, x + al,
+//!    x + ah) the optimal u_1 from x and z2 = clamp(m2, z1 + al, z1 + ah) the
+//!    optimal u_2 from z1,
+//!
+//!        G_0'(x)/2 = w0 (x - d0) + V_1'(x),   V_1'(x) = 0 if z1 = m1, else w1 (z1 - d1) + V_2'(z1),
+//!                                             V_2'(y) = 0 if z2 = m2, else w2 (z2 - d2),
+//!
+//!    because V_h is flat where the minimiser m_h is inside I(x) and follows
+//!    the bound that holds it otherwise (the file comment). For x in I_0,
+//!    hence in [vl, vh], z1 and z2 lie in [vl, vh] (x + al <= x <= vh, x + ah >=
+//!    x >= vl, and m1 is in [vl, vh]), so they are the forward pass's own
+//!    clamps, to the bit: at a bound of I_0 the evaluation is the answer.
+//!
+//! When the QP bends a command because an acceleration row binds at once, u_0
+//! is at a bound of I_0: on all but 0.5 % of the modified samples of the
+//! benchmark's realistic stream and 0.003 % of its busy one. There one or two
+//! evaluations replace building and scanning the up to 5 pieces of G_0', and
+//! the forward pass comes with them. Inside (a command whose small, fast
+//! noise the QP smooths: 80 % of the modified samples of one that rests at
+//! an angle limit with 1e-4 rad of noise) inside3 finds the root from the two
+//! evaluations and at most one more.
+//! Bounded work, whatever the data: m_2 and m_1 (2 divisions, at most 2
+//! piece tests), at most 3 evaluations of G_0' (6 clamps and 3 products each)
+//! and 1 division, and the 12 row tests; no loop. An infeasible start (only
+//! from an invalid state) takes solve_modified_from instead.
+template <typename Scalar>
+[[gnu::always_inline]] inline RateQpSolution<Scalar, 3> solve3_from(const RateQpProblem<Scalar, 3>& problem,
+                                                                     const Rate3Constants<Scalar>& k, Scalar d0,
+                                                                     Scalar d1, Scalar d2, Scalar p) noexcept {
+  const Scalar vl = k.vl;
+  const Scalar vh = k.vh;
+  const Scalar al = k.al;
+  const Scalar ah = k.ah;
+  const Scalar lo0 = std::max(vl, p + al);
+  const Scalar hi0 = std::min(vh, p + ah);
+  if (!(lo0 <= hi0)) return solve_modified_from(problem, std::array<Scalar, 3>{d0, d1, d2}, p);
+  const Backward3<Scalar> tail(d1, d2, k.w1, k.w2, k.side_slope, k.flat_slope, vl, vh, al, ah);
+  const Scalar m1 = tail.m1;
+  const Scalar m2 = tail.m2;
+  const Forward3<Scalar> at_hi = forward3(hi0, m1, m2, d0, d1, d2, k);
+  Scalar u0 = hi0;
+  Forward3<Scalar> at = at_hi;
+  if (at_hi.slope_sign > Scalar(0)) {
+    const Forward3<Scalar> at_lo = forward3(lo0, m1, m2, d0, d1, d2, k);
+    u0 = lo0;
+    at = at_lo;
+    if (at_lo.slope_sign < Scalar(0)) {
+      u0 = inside3(at_hi, at_lo, lo0, hi0, m1, m2, d0, d1, d2, k);
+      at.u1 = std::min(std::max(m1, u0 + al), u0 + ah);
+      at.u2 = std::min(std::max(m2, at.u1 + al), at.u1 + ah);
+    }
+  }
+  RateQpSolution<Scalar, 3> solution;
+  solution.active_rows = step_rows(k.row_tester, u0, p, k.a_bound) | (step_rows(k.row_tester, at.u1, u0, k.a_bound) << 4U) |
+                         (step_rows(k.row_tester, at.u2, at.u1, k.a_bound) << 8U);
+  solution.phi[0] = problem.ref1 + u0;
+  solution.phi[1] = solution.phi[0] + at.u1;
+  solution.phi[2] = solution.phi[1] + at.u2;
+  solution.status = RateQpStatus::kModified;
   return solution;
 }
 
@@ -606,6 +846,19 @@ template <typename Scalar, std::size_t N>
 //! unmodified sample).
 template <typename Scalar, std::size_t N>
 [[gnu::noinline]] RateQpSolution<Scalar, N> solve_modified(const RateQpProblem<Scalar, N>& problem) noexcept {
+  const std::array<Scalar, N> d = differences(problem);
+  if constexpr (N == 3) {
+    return solve3_from(problem, Rate3Constants<Scalar>(problem), d[0], d[1], d[2], problem.ref1 - problem.ref2);
+  } else {
+    return solve_modified_from(problem, d, problem.ref1 - problem.ref2);
+  }
+}
+
+//! The dynamic programme as the file comment states it, for any N: the backward
+//! pass of every minimiser, then the forward pass. The reference that the N = 3
+//! hard path (solve3_from) is checked against.
+template <typename Scalar, std::size_t N>
+[[nodiscard]] RateQpSolution<Scalar, N> solve_dp(const RateQpProblem<Scalar, N>& problem) noexcept {
   return solve_modified_from(problem, differences(problem), problem.ref1 - problem.ref2);
 }
 
@@ -619,7 +872,45 @@ template <typename Scalar, std::size_t N>
 template <typename Scalar>
 [[gnu::noinline]] RateQpSolution<Scalar, 3> solve_modified3(const RateQpProblem<Scalar, 3>& problem, Scalar d0, Scalar d1,
                                                            Scalar d2, Scalar p) noexcept {
-  return solve_modified_from(problem, std::array<Scalar, 3>{d0, d1, d2}, p);
+  return solve3_from(problem, Rate3Constants<Scalar>(problem), d0, d1, d2, p);
+}
+
+//! The fast path's test: e = 0 satisfies every row (u_h = d_h, u_{-1} = p).
+//! At most 4N comparisons, in the u-variables the dynamic programme uses.
+template <typename Scalar, std::size_t N>
+[[nodiscard, gnu::always_inline]] inline bool unmodified_is_feasible(const std::array<Scalar, N>& d, Scalar p, Scalar vl,
+                                                                     Scalar vh, Scalar al, Scalar ah) noexcept {
+  bool feasible = true;
+  Scalar previous = p;
+  for (std::size_t h = 0; h < N && feasible; ++h) {
+    const Scalar u = d[h];
+    const Scalar a = u - previous;
+    feasible = (u >= vl) && (u <= vh) && (a >= al) && (a <= ah);
+    previous = u;
+  }
+  return feasible;
+}
+
+//! What step 1 reads of a solve: phi_0, the active rows and the status (a
+//! RateQpSolution without phi_1, phi_2; small enough to come back in registers).
+//! phi0 fills the first 8 bytes alone, so that it comes back in a floating-point register in float too
+//! (the x86-64 calling convention returns an 8-byte group holding a float and an integer in an integer
+//! register, and the reference would cross to it and back on the path from one sample to the next).
+template <typename Scalar>
+struct RateQpFirst {
+  alignas(8) Scalar phi0;
+  std::uint32_t active_rows;
+  RateQpStatus status;
+};
+
+//! The N = 3 hard path for step 1, out of line: solve3_from with the
+//! constants formed once, its answer in registers.
+template <typename Scalar>
+[[gnu::noinline]] RateQpFirst<Scalar> solve_first_modified3(const RateQpProblem<Scalar, 3>& problem,
+                                                            const Rate3Constants<Scalar>& k, Scalar d0, Scalar d1,
+                                                            Scalar d2, Scalar p) noexcept {
+  const RateQpSolution<Scalar, 3> s = solve3_from(problem, k, d0, d1, d2, p);
+  return {s.phi[0], s.active_rows, s.status};
 }
 
 }  // namespace detail
@@ -636,12 +927,11 @@ template <typename Scalar>
 //! @note Bounded work (the maximum per call, whatever the data): the fast
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
 //!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
-//!       2(N-1-h)+1 pieces with one division each (N = 3: detail::backward3,
-//!       the same 3 divisions without loops), and the forward pass of N clamps. No
-//!       loop runs more than 2N - 1 times (see the file comment for N = 3).
+//!       2(N-1-h)+1 pieces with one division each, and the forward pass of N
+//!       clamps. No loop runs more than 2N - 1 times. N = 3 reads the
+//!       programme forwards instead (the file comment): no loop at all.
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
-  constexpr int kN = static_cast<int>(N);
   const Scalar vl = problem.step_min;
   const Scalar vh = problem.step_max;
   const Scalar al = problem.curvature_min;
@@ -654,20 +944,10 @@ template <typename Scalar, std::size_t N>
   RateQpSolution<Scalar, N> solution;
 
   // Fast path: e = 0 feasible -> return the commands bit for bit.
-  {
-    bool feasible = true;
-    Scalar previous = p;
-    for (int h = 0; h < kN && feasible; ++h) {
-      const Scalar u = d[static_cast<std::size_t>(h)];
-      const Scalar a = u - previous;
-      feasible = (u >= vl) && (u <= vh) && (a >= al) && (a <= ah);
-      previous = u;
-    }
-    if (feasible) {
-      solution.phi = problem.command;
-      solution.status = RateQpStatus::kUnmodified;
-      return solution;
-    }
+  if (detail::unmodified_is_feasible(d, p, vl, vh, al, ah)) {
+    solution.phi = problem.command;
+    solution.status = RateQpStatus::kUnmodified;
+    return solution;
   }
 
   if constexpr (N == 3 && std::is_same_v<Scalar, double>) {
@@ -675,6 +955,21 @@ template <typename Scalar, std::size_t N>
   } else {
     return detail::solve_modified(problem);
   }
+}
+
+//! solve() for step 1 (N = 3), with `constants` = Rate3Constants(problem)
+//! formed once for the problem's bounds and weights: the same answer,
+//! phi_0, rows and status only. The trajectory modifier's per-sample call.
+template <typename Scalar>
+[[nodiscard, gnu::always_inline]] inline detail::RateQpFirst<Scalar> solve_first(const RateQpProblem<Scalar, 3>& problem,
+                                                      const detail::Rate3Constants<Scalar>& constants) noexcept {
+  const std::array<Scalar, 3> d = detail::differences(problem);
+  const Scalar p = problem.ref1 - problem.ref2;
+  if (detail::unmodified_is_feasible(d, p, problem.step_min, problem.step_max, problem.curvature_min,
+                                     problem.curvature_max)) {
+    return {problem.command[0], 0, RateQpStatus::kUnmodified};
+  }
+  return detail::solve_first_modified3(problem, constants, d[0], d[1], d[2], p);
 }
 
 }  // namespace arms::qp

@@ -67,6 +67,7 @@ class VelocityAccelerationModifier {
     problem_.step_max = t * limits.velocity_max;
     problem_.curvature_min = t * t * limits.acceleration_min;
     problem_.curvature_max = t * t * limits.acceleration_max;
+    constants_ = qp::detail::Rate3Constants<Scalar>(problem_);
     reset(angle);
   }
 
@@ -93,8 +94,8 @@ class VelocityAccelerationModifier {
       out.phi_ref = brake_step(problem_.ref1, problem_.ref2, period_, acceleration_min_, acceleration_max_);
       return out;
     }
-    const qp::RateQpSolution<Scalar, 3> solution = qp::solve(problem_);
-    out.phi_ref = solution.phi[0];
+    const qp::detail::RateQpFirst<Scalar> solution = qp::solve_first(problem_, constants_);
+    out.phi_ref = solution.phi0;
     out.active_rows = solution.active_rows;
     out.qp_status = solution.status;
     return out;
@@ -131,6 +132,7 @@ class VelocityAccelerationModifier {
   // The QP instance, which is also the state: command[1], command[2] are theta_cmd[k-2],
   // theta_cmd[k-1] before the next propose(); ref1, ref2 are theta_ref[k-1], theta_ref[k-2].
   qp::RateQpProblem<Scalar, 3> problem_{};
+  qp::detail::Rate3Constants<Scalar> constants_{};  // what the QP forms from problem_'s bounds and weights, once
   Scalar period_ = Scalar(1);
   Scalar acceleration_min_ = Scalar(-1);
   Scalar acceleration_max_ = Scalar(1);
