@@ -141,6 +141,10 @@ template <typename Scalar>
 [[nodiscard, gnu::always_inline]] inline Scalar largest_safe_step(Scalar gap, const BrakeRate<Scalar>& brake, Scalar scale) noexcept {
   if (!(gap > Scalar(0))) return Scalar(0);
   const Scalar q = gap * brake.inverse;
+  const Scalar unit_margin = static_cast<Scalar>(kMarginUlps) * std::numeric_limits<Scalar>::epsilon() * scale;
+  // m = 0 exactly when q < 1 ((m + 1)(m + 2) / 2 = 1 > q): then u* = gap, without the root. The same
+  // operations as below give the same bits (gap / 1 + brake.step * 0 / 2 is gap).
+  if (q < Scalar(1)) return std::max(gap - unit_margin, Scalar(0));
   Scalar m = arms::detail::floor_value((std::sqrt(Scalar(8) * q + Scalar(1)) - Scalar(1)) / Scalar(2));
   m = std::max(m, Scalar(0));
   if (m * (m + Scalar(1)) / Scalar(2) > q) {
@@ -149,8 +153,7 @@ template <typename Scalar>
     m += Scalar(1);
   }
   const Scalar d = gap / (m + Scalar(1)) + brake.step * m / Scalar(2);
-  const Scalar margin =
-      static_cast<Scalar>(kMarginUlps) * std::numeric_limits<Scalar>::epsilon() * scale * (m + Scalar(1));
+  const Scalar margin = unit_margin * (m + Scalar(1));
   return std::max(d - margin, Scalar(0));
 }
 
