@@ -8,7 +8,7 @@
 //!              psmc (Psmc::step, theta32, the ARMS default gains),
 //!              robot (one whole-robot 0.5 ms period: RobotController::update
 //!              + 2 RobotController::control, the ARMS defaults)
-//!       STREAM realistic | busy | worst (bench_support.hpp)
+//!       STREAM realistic | busy | worst | limit (bench_support.hpp)
 //!       SCALAR float | double
 //!
 //! Run under `valgrind --tool=callgrind --collect-atstart=no
@@ -77,9 +77,27 @@ void count_calls(std::size_t count, Call call) {
   CALLGRIND_STOP_INSTRUMENTATION;
 }
 
-double command_of(const char* stream, std::size_t k, const std::vector<double>& worst) {
+//! Whether `stream` is one of the recorded ones (worst, limit), whose samples come from a vector.
+bool recorded(const char* stream) { return std::strcmp(stream, "worst") == 0 || std::strcmp(stream, "limit") == 0; }
+
+//! The recorded stream `stream` in double (empty for the others).
+std::vector<double> recording_of(const char* stream) {
+  if (std::strcmp(stream, "worst") == 0) return worst_stream<double>();
+  if (std::strcmp(stream, "limit") == 0) return limit_stream<double>();
+  return {};
+}
+
+//! Where `stream` starts at rest.
+double initial_of(const char* stream, const std::vector<double>& recording) {
+  if (std::strcmp(stream, "worst") == 0) return worst_initial<double>();
+  if (std::strcmp(stream, "limit") == 0) return limit_initial<double>();
+  (void)recording;
+  return std::strcmp(stream, "busy") == 0 ? busy_command(0) : realistic_command(0);
+}
+
+double command_of(const char* stream, std::size_t k, const std::vector<double>& recording) {
+  if (recorded(stream)) return recording[k];
   if (std::strcmp(stream, "busy") == 0) return busy_command(k);
-  if (std::strcmp(stream, "worst") == 0) return worst[k];
   return realistic_command(k);
 }
 
@@ -90,6 +108,9 @@ int run_step(const char* stream) {
   if (std::strcmp(stream, "worst") == 0) {
     command = worst_stream<Scalar>();
     initial = worst_initial<Scalar>();
+  } else if (std::strcmp(stream, "limit") == 0) {
+    command = limit_stream<Scalar>();
+    initial = limit_initial<Scalar>();
   } else {
     command = std::strcmp(stream, "busy") == 0 ? busy_stream<Scalar>() : realistic_stream<Scalar>();
     initial = command[0];
@@ -103,7 +124,7 @@ int run_step(const char* stream) {
 
 template <typename Scalar>
 int run_psmc(const char* stream) {
-  const std::vector<double> worst = worst_stream<double>();
+  const std::vector<double> worst = recording_of(stream);
   const arms::JointControllerConfig<double> config = joint_config<double>();
   arms::sim::JointPlantParams<double> plant_params;
   plant_params.inertia = 0.03;
@@ -111,7 +132,7 @@ int run_psmc(const char* stream) {
   plant_params.gravity_offset = kPi / 2.0;
   plant_params.dt = config.controller_period();
   plant_params.substeps = 10;
-  const double start = std::strcmp(stream, "worst") == 0 ? worst_initial<double>() : command_of(stream, 0, worst);
+  const double start = initial_of(stream, worst);
   arms::sim::JointPlant<double> plant(plant_params, start);
   arms::JointController<double> joint(config, start);
   std::vector<Scalar> measured, reference;
@@ -157,7 +178,7 @@ std::array<double, kJointCount> robot_angles(const char* stream, std::size_t n, 
 
 template <typename Scalar>
 int run_robot(const char* stream) {
-  const std::vector<double> worst = worst_stream<double>();
+  const std::vector<double> worst = recording_of(stream);
   const auto k = arms::robot::arms_whole_body<double>();
   const arms::kinematics::WheelArm<double> arm1(k.arm1);
   const arms::kinematics::LegArm<double> arm2(k.arm2), arm3(k.arm3);
@@ -226,9 +247,9 @@ bool one_of(const char* s, std::initializer_list<const char*> names) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4 || !one_of(argv[1], {"step", "psmc", "robot"}) || !one_of(argv[2], {"realistic", "busy", "worst"}) ||
+  if (argc != 4 || !one_of(argv[1], {"step", "psmc", "robot"}) || !one_of(argv[2], {"realistic", "busy", "worst", "limit"}) ||
       !one_of(argv[3], {"float", "double"})) {
-    std::fprintf(stderr, "usage: bench_instructions step|psmc|robot realistic|busy|worst float|double\n");
+    std::fprintf(stderr, "usage: bench_instructions step|psmc|robot realistic|busy|worst|limit float|double\n");
     return 2;
   }
   return std::strcmp(argv[3], "float") == 0 ? run<float>(argv[1], argv[2]) : run<double>(argv[1], argv[2]);

@@ -6,16 +6,22 @@
 //!  * `bm_qp_realistic`: the QP instances that the closed loop (the full
 //!    JointTrajectoryModifier) produces on a realistic command stream, recorded
 //!    once and replayed. Most of them take the e = 0 fast path.
-//!  * `bm_qp_worst`: instances built so that the fast path fails and the
+//!  * `bm_qp_worst`: the longest path of the N = 3 solver, u_0 inside the
+//!    interval I(p) that the last step allows (two or three evaluations of
+//!    G_0', rate_qp.hpp): the instances of the closed loop on the limit stream
+//!    (bench_support.hpp) where it is taken, in turn.
+//!  * `bm_qp_bound`: instances built so that the fast path fails and the
 //!    backward pass keeps every piece (no m_h clamped, so G_0' has the maximum
 //!    2N - 1 = 5 pieces), from a moving state, with the acceleration rows
-//!    binding with alternating signs along the horizon.
+//!    binding with alternating signs along the horizon: the longest path of
+//!    the backward reading, and for the N = 3 solver u_0 at a bound of I(p).
 //!  * `..._latency`: the same instances, each call timed on its own with
 //!    steady_clock ("worst sample seen", after ruckig's worst-case statistics).
 //!
 //! One benchmark iteration is one solve, so the Time column is the cost per
 //! sample. The instances are independent, so consecutive solves may overlap
 //! in the CPU (throughput); the latency benchmarks time each call in isolation.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -127,7 +133,7 @@ const QpSet<Scalar>& realistic_qp() {
   return set;
 }
 
-//! Worst-case instances, randomised (seeded) so that the solver's branches
+//! Every-row-bound instances, randomised (seeded) so that the solver's branches
 //! cannot be learnt by the predictor. With Vh = T vmax and the targets
 //! d_0 = c_0 - r1, d_h = c_h - c_{h-1} (the unconstrained first differences):
 //!  * a moving state, p = r1 - r2 = +-(0.05..0.2) Vh;
@@ -143,7 +149,7 @@ const QpSet<Scalar>& realistic_qp() {
 //! Both properties were checked on every instance with an instrumented copy
 //! of the solver while writing this benchmark; rows_active reports 3.
 template <typename Scalar>
-const QpSet<Scalar>& worst_qp() {
+const QpSet<Scalar>& bound_qp() {
   static const QpSet<Scalar> set = [] {
     QpSet<Scalar> out;
     const double vh = kPeriod * theta32_limits<double>().velocity_max;
@@ -165,6 +171,49 @@ const QpSet<Scalar>& worst_qp() {
       out.instances.push_back({{static_cast<Scalar>(c0), static_cast<Scalar>(c1), static_cast<Scalar>(c2)},
                                static_cast<Scalar>(ref1), static_cast<Scalar>(ref2)});
     }
+    summarise(out);
+    return out;
+  }();
+  return set;
+}
+
+//! The instances of the closed loop on the limit stream whose optimal u_0 lies
+//! strictly inside I(p) = [max(Vl, p + Al), min(Vh, p + Ah)] (read off the
+//! answer: u_0 = phi_0 - r1), cycled to kStreamLength. About 80 % of the
+//! stream's modified samples; a quarter of them need the evaluation between
+//! the bounds too.
+template <typename Scalar>
+const QpSet<Scalar>& worst_qp() {
+  static const QpSet<Scalar> set = [] {
+    QpSet<Scalar> out;
+    const std::vector<Scalar> stream = limit_stream<Scalar>();
+    const Scalar start = limit_initial<Scalar>();
+    arms::JointTrajectoryModifier<Scalar> joint(theta32_limits<Scalar>(), bench_settings<Scalar>(), start);
+    arms::qp::RateQpProblem<Scalar, 3> problem = theta32_problem<Scalar>();
+    Scalar c2 = start;
+    Scalar c1 = start;
+    Scalar ref1 = start;
+    Scalar ref2 = start;
+    std::vector<QpInstance<Scalar>> inside;
+    for (const Scalar command : stream) {
+      const QpInstance<Scalar> instance{{c2, c1, command}, ref1, ref2};
+      load(problem, instance);
+      const arms::qp::RateQpSolution<Scalar, 3> solution = arms::qp::solve(problem);
+      const Scalar p = ref1 - ref2;
+      const Scalar lo0 = std::max(problem.step_min, p + problem.curvature_min);
+      const Scalar hi0 = std::min(problem.step_max, p + problem.curvature_max);
+      const Scalar u0 = solution.phi[0] - ref1;
+      if (solution.status == arms::qp::RateQpStatus::kModified && lo0 < u0 && u0 < hi0) inside.push_back(instance);
+      const arms::TrajectorySample<Scalar> sample = joint.step(command);
+      out.consistent = out.consistent && (solution.phi[0] == sample.phi_ref);
+      c2 = c1;
+      c1 = command;
+      ref2 = ref1;
+      ref1 = sample.theta_ref;
+    }
+    out.consistent = out.consistent && !inside.empty();
+    out.instances.reserve(kStreamLength);
+    for (std::size_t i = 0; i < kStreamLength && !inside.empty(); ++i) out.instances.push_back(inside[i % inside.size()]);
     summarise(out);
     return out;
   }();
@@ -211,6 +260,11 @@ void bm_qp_worst(benchmark::State& state) {
 }
 
 template <typename Scalar>
+void bm_qp_bound(benchmark::State& state) {
+  run_qp(state, bound_qp<Scalar>());
+}
+
+template <typename Scalar>
 void bm_qp_realistic_latency(benchmark::State& state) {
   run_qp_latency(state, realistic_qp<Scalar>());
 }
@@ -224,6 +278,8 @@ BENCHMARK_TEMPLATE(bm_qp_realistic, float);
 BENCHMARK_TEMPLATE(bm_qp_realistic, double);
 BENCHMARK_TEMPLATE(bm_qp_worst, float);
 BENCHMARK_TEMPLATE(bm_qp_worst, double);
+BENCHMARK_TEMPLATE(bm_qp_bound, float);
+BENCHMARK_TEMPLATE(bm_qp_bound, double);
 BENCHMARK_TEMPLATE(bm_qp_realistic_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_qp_realistic_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_qp_worst_latency, float)->Iterations(kLatencyPasses)->UseManualTime();

@@ -2,7 +2,7 @@
 //! @file
 //! What the benchmarks share (header-only, included once by each
 //! benchmarks/bench_<area>.cpp): the joint theta32 and its trajectory
-//! settings, the command streams (realistic, busy, worst), the per-call
+//! settings, the command streams (realistic, busy, worst, limit), the per-call
 //! latency recorder and the benchmark bodies (throughput and per-call latency, with the check that
 //! recorded inputs are consistent).
 #pragma once
@@ -174,11 +174,12 @@ std::vector<Scalar> busy_stream() {
 //! sample. The reference rests at the upper angle limit (worst_initial()); the
 //! command lies 0.2 rad beyond it and alternates around that at the sample
 //! rate, c_k = angle_max + 0.2 rad -+ (0.2..0.45) T vmax (seeded random), so
-//! |c_k - c_{k-1}| is 0.4..0.9 T vmax. Each sample the QP is modified with its
-//! full backward pass (no m_h clamped, see bench_qp.cpp; checked with an
-//! instrumented solver), its candidate accelerates towards the command, the
-//! lookahead rejects it and the filter brakes (at rest: the reference stays
-//! at the limit).
+//! |c_k - c_{k-1}| is 0.4..0.9 T vmax. Each sample the QP is modified with every
+//! row bound (the backward reading's full pass, no m_h clamped, see
+//! bench_qp.cpp; for the present solver u_0 at the upper bound of its
+//! interval, one evaluation; checked with an instrumented solver), its
+//! candidate accelerates towards the command, the lookahead rejects it and the
+//! filter brakes (at rest: the reference stays at the limit).
 template <typename Scalar>
 std::vector<Scalar> worst_stream() {
   const arms::JointLimits<double> limits = theta32_limits<double>();
@@ -197,6 +198,34 @@ std::vector<Scalar> worst_stream() {
 template <typename Scalar>
 Scalar worst_initial() noexcept {
   return theta32_limits<Scalar>().angle_max;
+}
+
+// ---------------------------------------------------------------------------
+// The limit stream: noise at an angle limit
+// ---------------------------------------------------------------------------
+
+//! A command that rests at the upper angle limit with uniform noise of
+//! +-1e-4 rad per sample (seeded random): what a noisy set point at a joint's
+//! limit does. The reference starts at rest 0.01 rad below the limit
+//! (limit_initial()), closes in and then sits at it. The QP smooths the noise
+//! (its acceleration, up to 3200 rad/s^2, is over the limit): u_0 lies inside
+//! its bounds on most modified samples, the longest path of the present
+//! solver (rate_qp.hpp), and the filter brakes on most samples, with small
+//! gaps to the limit.
+template <typename Scalar>
+std::vector<Scalar> limit_stream() {
+  const double top = theta32_limits<double>().angle_max;
+  std::mt19937_64 rng(0x5eed0003);
+  std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
+  std::vector<Scalar> stream(kStreamLength);
+  for (std::size_t k = 0; k < kStreamLength; ++k) stream[k] = static_cast<Scalar>(top + noise(rng));
+  return stream;
+}
+
+//! Where the limit stream starts, at rest: 0.01 rad below the upper angle limit.
+template <typename Scalar>
+Scalar limit_initial() noexcept {
+  return static_cast<Scalar>(theta32_limits<double>().angle_max - 0.01);
 }
 
 // ---------------------------------------------------------------------------

@@ -127,8 +127,8 @@ const Realistic<Scalar>& realistic() {
   return data;
 }
 
-//! The worst stream (bench_support.hpp): QP active with its full backward
-//! pass and braking at every sample. The counters report qp_active = braking =
+//! The worst stream (bench_support.hpp): QP active with every row bound and
+//! braking at every sample. The counters report qp_active = braking =
 //! both = 1.
 template <typename Scalar>
 const StepStream<Scalar>& worst_step() {
@@ -136,6 +136,19 @@ const StepStream<Scalar>& worst_step() {
     StepStream<Scalar> out;
     out.command = worst_stream<Scalar>();
     out.initial = worst_initial<Scalar>();
+    analyse(out);
+    return out;
+  }();
+  return stream;
+}
+
+//! The limit stream (bench_support.hpp): noise at the upper angle limit.
+template <typename Scalar>
+const StepStream<Scalar>& limit_step() {
+  static const StepStream<Scalar> stream = [] {
+    StepStream<Scalar> out;
+    out.command = limit_stream<Scalar>();
+    out.initial = limit_initial<Scalar>();
     analyse(out);
     return out;
   }();
@@ -266,6 +279,11 @@ void bm_step_busy(benchmark::State& state) {
 }
 
 template <typename Scalar>
+void bm_step_limit(benchmark::State& state) {
+  run_step(state, limit_step<Scalar>());
+}
+
+template <typename Scalar>
 void bm_filter_realistic_latency(benchmark::State& state) {
   run_filter_latency(state, realistic<Scalar>().filter);
 }
@@ -290,6 +308,11 @@ void bm_step_busy_latency(benchmark::State& state) {
   run_step_latency(state, busy_step<Scalar>());
 }
 
+template <typename Scalar>
+void bm_step_limit_latency(benchmark::State& state) {
+  run_step_latency(state, limit_step<Scalar>());
+}
+
 BENCHMARK_TEMPLATE(bm_filter_realistic, float);
 BENCHMARK_TEMPLATE(bm_filter_realistic, double);
 BENCHMARK_TEMPLATE(bm_filter_worst, float);
@@ -300,6 +323,8 @@ BENCHMARK_TEMPLATE(bm_step_worst, float);
 BENCHMARK_TEMPLATE(bm_step_worst, double);
 BENCHMARK_TEMPLATE(bm_step_busy, float);
 BENCHMARK_TEMPLATE(bm_step_busy, double);
+BENCHMARK_TEMPLATE(bm_step_limit, float);
+BENCHMARK_TEMPLATE(bm_step_limit, double);
 BENCHMARK_TEMPLATE(bm_filter_realistic_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_filter_realistic_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_filter_worst_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
@@ -310,3 +335,5 @@ BENCHMARK_TEMPLATE(bm_step_worst_latency, float)->Iterations(kLatencyPasses)->Us
 BENCHMARK_TEMPLATE(bm_step_worst_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_step_busy_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
 BENCHMARK_TEMPLATE(bm_step_busy_latency, double)->Iterations(kLatencyPasses)->UseManualTime();
+BENCHMARK_TEMPLATE(bm_step_limit_latency, float)->Iterations(kLatencyPasses)->UseManualTime();
+BENCHMARK_TEMPLATE(bm_step_limit_latency, double)->Iterations(kLatencyPasses)->UseManualTime();

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Instructions per call of the composed step, PSMC and one whole-robot period over the realistic, busy and
-# worst streams, counted by valgrind's callgrind (benchmarks/bench_instructions.cpp): repeatable on a
+# Instructions per call of the composed step, PSMC and one whole-robot period over the realistic, busy,
+# worst and limit streams, counted by valgrind's callgrind (benchmarks/bench_instructions.cpp): repeatable on a
 # shared, noisy machine, where times are not. Prints a Markdown table: median and maximum instructions per
 # call, the call where the maximum is, and the maximum over the realistic median of the same row group.
 # Usage: scripts/count_instructions.sh [build dir, default build] [what ...]   (what: step psmc robot)
@@ -28,7 +28,7 @@ echo "|---|---|---|---|---|---|---|"
 for what in "${whats[@]}"; do
   for scalar in double float; do
     realistic_median=
-    for stream in realistic busy worst; do
+    for stream in realistic busy worst limit; do
       rm -rf "$tmp/out" && mkdir "$tmp/out"
       valgrind --tool=callgrind --collect-atstart=no --instr-atstart=no --callgrind-out-file="$tmp/out/cg" \
         "$driver" "$what" "$stream" "$scalar" >"$tmp/log" 2>&1 || { cat "$tmp/log" >&2; exit 1; }
