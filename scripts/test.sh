@@ -16,7 +16,9 @@ if [[ $mode == sanitize ]]; then
   # RelWithDebInfo's full -g: the debug information of the Eigen-heavy tests was about 40 % of
   # this build's compile time; same -O2, so the tests run as fast as before. The Cortex-M7 image
   # is a cross build the sanitizers do not reach: the Release build runs it. The fuzz targets'
-  # replays are left out: scripts/fuzz.sh runs the same inputs under clang's ASan + UBSan.
+  # replays are left out: scripts/fuzz.sh runs the same inputs under clang's ASan + UBSan. So are
+  # the packaging and C++17 checks (tests/CMakeLists.txt): they compile and install, and run no code
+  # of this build.
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
         -DARMS_WARNINGS_AS_ERRORS=ON -DARMS_SANITIZE=address,undefined -DARMS_BUILD_BENCHMARKS=OFF \
         -DARMS_WITH_CORTEX_M7=OFF -DARMS_FUZZ_REPLAYS=OFF >/dev/null

@@ -84,7 +84,13 @@ endif()
 
 add_subdirectory(fuzz)
 add_subdirectory(property)
-add_subdirectory(package)
+# The packaging checks (every header compiled alone, the install and the consumer projects) and the
+# C++17 checks below compile and install; none runs code of this build (the consumers are built with
+# the compiler's own defaults), so a sanitizer build (ARMS_SANITIZE) would repeat the Release build's
+# checks exactly: it leaves them out.
+if(NOT ARMS_SANITIZE)
+  add_subdirectory(package)
+endif()
 if(ARMS_BUILD_EXAMPLES)
   add_subdirectory(cli)
   # Every shell command of README.md, as written (tests/readme/readme_commands.sh).
@@ -107,6 +113,9 @@ set_tests_properties(layers.check_fails_on_a_broken_tree PROPERTIES PASS_REGULAR
   "arms/kinematics/solver.hpp: includes \"arms/robot/high.hpp\" from a higher layer.*arms/robot/robot_servo.hpp: its include closure holds \"arms/kinematics/solver.hpp\"")
 
 # Below C++17 a header stops at arms/config.hpp's #error, not at raw template errors.
+if(ARMS_SANITIZE)
+  return()  # a compile check, as the packaging checks above
+endif()
 get_target_property(ARMS_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 foreach(header arms/control/psmc.hpp arms/robot/robot_servo.hpp arms/arms.hpp)
   string(REPLACE "/" "." name "${header}")

@@ -45,6 +45,10 @@ if(ARMS_BUILD_TESTS AND TARGET arms_test_support)
   add_executable(mujoco_test_model tests/test_model.cpp tests/test_terrain.cpp tests/test_blocks.cpp
                                  tests/test_crawl_feedback.cpp)
   target_link_libraries(mujoco_test_model PRIVATE arms_mujoco arms_test_support)
+  # One translation unit for the four files: each includes the experiments' inline planning code
+  # (exp5.hpp, experiments.hpp, terrain.hpp), which four translation units compiled and optimised four
+  # times (compile time, one core: Release 41 s instead of 69 s; ASan + UBSan 120 s instead of 211 s).
+  set_target_properties(mujoco_test_model PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   if(ARMS_SANITIZE)  # the closed-loop run in the model test is skipped there, as the sim tests are
     target_compile_definitions(mujoco_test_model PRIVATE ARMS_SANITIZED_BUILD=1)
   endif()

@@ -18,6 +18,11 @@ double& scale_storage() noexcept;
   return std::max(1L, static_cast<long>(static_cast<double>(ci_count) * scale_storage() + 0.5));
 }
 
+//! Whether a test runs the whole fixed list of its cases (layouts, corners) rather than the ones CI
+//! runs (each test's comment says which and why): at a scale above 1, the long runs
+//! (`ARMS_TEST_SCALE=3 ctest -R BlockLayout`).
+[[nodiscard]] inline bool full_case_lists() noexcept { return scale_storage() > 1.0; }
+
 //! The base seed of every randomized test; each test derives its own from it.
 inline constexpr std::uint64_t kSeed = 20261212;
 

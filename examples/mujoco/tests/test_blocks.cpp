@@ -22,6 +22,14 @@
 
 namespace {
 
+// Random fields planned by a test that draws them: 3, and 1 under the sanitizers (they look for memory
+// and undefined-behaviour faults, not for more plans).
+#ifdef ARMS_SANITIZED_BUILD
+constexpr int kRandomPlans = 1;
+#else
+constexpr int kRandomPlans = 3;
+#endif
+
 using arms::mujoco::Block;
 using arms::mujoco::Blocks;
 using arms::mujoco::make_blocks;
@@ -212,7 +220,8 @@ TEST(BlockLayout, Exp5PlansAcrossRandomFields) {
   // The planner finds a statically stable way across random fields (build_exp5 fails otherwise: the
   // margin is checked at every 0.5 ms sample), and the torso ends past the far edge.
   std::mt19937_64 pick(arms::test::kSeed + 503);
-  for (int trial = 0; trial < 3; ++trial) {
+  const int trials = kRandomPlans;
+  for (int trial = 0; trial < trials; ++trial) {
     arms::mujoco::RunOptions o;
     o.experiment = "exp5";
     o.block_seed = static_cast<std::int64_t>(pick() >> 1);
@@ -234,21 +243,39 @@ TEST(BlockLayout, Exp5SlantedSearchPlansTheFormerlyImpassableFields) {
   // the slanted lift's options (build_exp5's last passes; its straight passes, the search before them,
   // exhaust their 400 cycles here first, 5-7 s) finds a way, statically stable with the 3 cm margin at
   // every 0.5 ms sample, to the floor past the field or to 5 cm past its edge.
+  //
+  // Where the time goes (Release, two compiles alongside: 61 s for the nine): the first pass (the full
+  // clearance, the far end) crosses six of them in 0.2-0.4 s each; 14 at 60 and 19 at 55 mm need half
+  // the clearance (12 s and 11 s, nearly all of it in the two failing passes before it, each spending
+  // its 400 cycles) and 19 at 60 mm none and the near end (31 s). CI leaves out 19 at 55 mm: the same
+  // pass as 14 at 60 mm's finds its way, half the clearance at the far end, after the same failing
+  // passes. A scale above 1 plans all nine (full_case_lists(): `ARMS_TEST_SCALE=3 ctest -R
+  // Exp5SlantedSearch`).
   using arms::mujoco::detail::BlockCrawl;
   std::vector<std::pair<std::uint64_t, double>> fixed = {
-      {14, 42.0}, {14, 60.0}, {75, 50.0}, {14, 50.0}, {19, 55.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {131, 55.0}};
+      {14, 42.0}, {14, 60.0}, {75, 50.0}, {14, 50.0}, {19, 60.0}, {20, 50.0}, {31, 45.0}, {131, 55.0}};
+  if (arms::test::full_case_lists()) fixed.emplace_back(19, 55.0);
+  // The clearance (a fraction of BlockCrawl::kWheelSag) each layout's search starts from: the full
+  // clearance, as build_exp5, except as below.
+  std::vector<double> first_sag(fixed.size(), 1.0);
 #ifdef ARMS_SANITIZED_BUILD
   // Under the sanitizers (they look for memory and undefined-behaviour faults, not for more layouts) the
   // first three take the search through each of its slanted options: the slanted push, the wheel's
-  // forward lift and the swing's stability check. The Release build plans all nine.
+  // forward lift and the swing's stability check. 14 at 60 mm starts from half the clearance, the pass
+  // that crosses it: each pass plans from a fresh crawl, so its way is the one the whole sequence finds;
+  // the full clearance's passes before it fail after their 400 cycles each, most of the layout's time
+  // (the Release build runs them). The Release build plans all the layouts from the full clearance.
   fixed.resize(3);
+  first_sag[1] = 0.5;
 #endif
   const arms::motion::Stance stance;
-  for (const auto& [seed, h] : fixed) {
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    const auto [seed, h] = fixed[i];
     const Blocks field = make_blocks(seed, h * 1e-3, stance.wheel_x + 0.06 + 0.02);
     bool found = false;
     BlockCrawl crawl(field, stance);
     for (const double sag : {1.0, 0.5, 0.0}) {  // the wheel's clearance for the torso's yield, as build_exp5
+      if (sag > first_sag[i]) continue;
       for (const double end : {0.21, 0.05}) {
         if (found) break;
         crawl = BlockCrawl(field, stance);
@@ -385,11 +412,7 @@ TEST(BlockLayout, Exp5SwingCommandsStayWithinTheJointRates) {
   using arms::mujoco::detail::BlockCrawl;
   const arms::motion::Stance stance;
   std::mt19937_64 pick(arms::test::kSeed + 811);
-#ifdef ARMS_SANITIZED_BUILD
-  const int trials = 1;  // the sanitizers look for memory and undefined-behaviour faults, not more plans
-#else
-  const int trials = 3;
-#endif
+  const int trials = kRandomPlans;
   for (int trial = 0; trial < trials; ++trial) {
     const auto seed = static_cast<std::uint64_t>(pick() >> 1);
     const double h = 20.0 + 40.0 * std::uniform_real_distribution<double>(0.0, 1.0)(pick);

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "arms/kinematics.hpp"
 #include "arms/motion.hpp"
@@ -196,8 +198,15 @@ TEST(TerrainPlanner, ShortestMoveOnLevelGround) {
 // exp7 at the corners of its step and lawn ranges: the planner finds every duration (the wheel holds the robot on the
 // lawn at the design friction) and the builder's stability check passes.
 TEST(TerrainPlanner, Exp7PlansOverItsRange) {
-  for (const double step : {40.0, 80.0}) {  // the corners of the ranges
-    for (const double lawn : {0.0, 10.0}) {
+  std::vector<std::pair<double, double>> corners = {{40.0, 0.0}, {40.0, 10.0}, {80.0, 0.0}, {80.0, 10.0}};
+#ifdef ARMS_SANITIZED_BUILD
+  // Under the sanitizers (they look for memory and undefined-behaviour faults, not for more plans) the
+  // highest step with the steepest lawn only: build_exp7 plans the same moves at every corner (the step
+  // up, the plateau, up the lawn and the way back) with other numbers. The Release build plans all four.
+  corners.erase(corners.begin(), corners.begin() + 3);
+#endif
+  for (const auto& [step, lawn] : corners) {  // the corners of the ranges
+    {
       arms::mujoco::RunOptions o;
       o.experiment = "exp7";
       o.step_mm = step;
