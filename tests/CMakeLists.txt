@@ -112,18 +112,18 @@ add_test(NAME layers.check_fails_on_a_broken_tree COMMAND ${CMAKE_COMMAND}
 set_tests_properties(layers.check_fails_on_a_broken_tree PROPERTIES PASS_REGULAR_EXPRESSION
   "arms/kinematics/solver.hpp: includes \"arms/robot/high.hpp\" from a higher layer.*arms/robot/robot_servo.hpp: its include closure holds \"arms/kinematics/solver.hpp\"")
 
-# Below C++17 a header stops at arms/config.hpp's #error, not at raw template errors.
-if(ARMS_SANITIZE)
-  return()  # a compile check, as the packaging checks above
+# Below C++17 a header stops at arms/config.hpp's #error, not at raw template errors. A compile check,
+# as the packaging checks above: not repeated by a sanitizer build.
+if(NOT ARMS_SANITIZE)
+  get_target_property(ARMS_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  foreach(header arms/control/psmc.hpp arms/robot/robot_servo.hpp arms/arms.hpp)
+    string(REPLACE "/" "." name "${header}")
+    set(check_cxx17 OFF)
+    if(header STREQUAL "arms/control/psmc.hpp")
+      set(check_cxx17 ON)  # and compiles at C++17: the message is what stops C++14
+    endif()
+    add_test(NAME cxx17_error.${name} COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+             -DARMS_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE_DIR=${ARMS_EIGEN_INCLUDE}
+             -DHEADER=${header} -DCHECK_CXX17=${check_cxx17} -P ${PROJECT_SOURCE_DIR}/cmake/check_cxx17_error.cmake)
+  endforeach()
 endif()
-get_target_property(ARMS_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-foreach(header arms/control/psmc.hpp arms/robot/robot_servo.hpp arms/arms.hpp)
-  string(REPLACE "/" "." name "${header}")
-  set(check_cxx17 OFF)
-  if(header STREQUAL "arms/control/psmc.hpp")
-    set(check_cxx17 ON)  # and compiles at C++17: the message is what stops C++14
-  endif()
-  add_test(NAME cxx17_error.${name} COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
-           -DARMS_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DEIGEN_INCLUDE_DIR=${ARMS_EIGEN_INCLUDE}
-           -DHEADER=${header} -DCHECK_CXX17=${check_cxx17} -P ${PROJECT_SOURCE_DIR}/cmake/check_cxx17_error.cmake)
-endforeach()

@@ -888,7 +888,7 @@ void check_hard_path_is_the_programme(long count, std::uint64_t seed, std::uint6
     // The entries: one computation.
     const std::array<Scalar, 3> diff = qp::detail::differences(q);
     const Solution<Scalar, 3> handed = qp::detail::solve_modified3(q, diff[0], diff[1], diff[2], q.ref1 - q.ref2);
-    const qp::detail::RateQpFirst<Scalar> first = qp::solve_first(q, qp::detail::Rate3Constants<Scalar>(q));
+    const qp::detail::RateQpFirst<Scalar> first = qp::detail::solve_first(q, qp::detail::Rate3Constants<Scalar>(q));
     ASSERT_TRUE(same_bits(s, handed)) << "instance " << n << "\n" << describe(q);
     ASSERT_TRUE(arms::detail::exactly_equal(first.phi0, s.phi[0]) && first.active_rows == s.active_rows &&
                 first.status == s.status)

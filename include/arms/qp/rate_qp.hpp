@@ -957,12 +957,15 @@ template <typename Scalar, std::size_t N>
   }
 }
 
+namespace detail {
+
 //! solve() for step 1 (N = 3), with `constants` = Rate3Constants(problem)
 //! formed once for the problem's bounds and weights: the same answer,
-//! phi_0, rows and status only. The trajectory modifier's per-sample call.
+//! phi_0, rows and status only. The trajectory modifier's per-sample call (an
+//! internal entry: its constants and its answer are this header's own types).
 template <typename Scalar>
-[[nodiscard, gnu::always_inline]] inline detail::RateQpFirst<Scalar> solve_first(const RateQpProblem<Scalar, 3>& problem,
-                                                      const detail::Rate3Constants<Scalar>& constants) noexcept {
+[[nodiscard, gnu::always_inline]] inline RateQpFirst<Scalar> solve_first(const RateQpProblem<Scalar, 3>& problem,
+                                                                         const Rate3Constants<Scalar>& constants) noexcept {
   const std::array<Scalar, 3> d = detail::differences(problem);
   const Scalar p = problem.ref1 - problem.ref2;
   if (detail::unmodified_is_feasible(d, p, problem.step_min, problem.step_max, problem.curvature_min,
@@ -971,6 +974,8 @@ template <typename Scalar>
   }
   return detail::solve_first_modified3(problem, constants, d[0], d[1], d[2], p);
 }
+
+}  // namespace detail
 
 }  // namespace arms::qp
 

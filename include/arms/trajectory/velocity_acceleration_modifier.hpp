@@ -94,7 +94,7 @@ class VelocityAccelerationModifier {
       out.phi_ref = brake_step(problem_.ref1, problem_.ref2, period_, acceleration_min_, acceleration_max_);
       return out;
     }
-    const qp::detail::RateQpFirst<Scalar> solution = qp::solve_first(problem_, constants_);
+    const qp::detail::RateQpFirst<Scalar> solution = qp::detail::solve_first(problem_, constants_);
     out.phi_ref = solution.phi0;
     out.active_rows = solution.active_rows;
     out.qp_status = solution.status;
