@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "arms/detail/register_barrier.hpp"
 #include "arms/qp/rate_qp.hpp"
 #include "arms/trajectory/braking.hpp"
 #include "arms/trajectory/joint_limits.hpp"
@@ -84,9 +85,14 @@ class VelocityAccelerationModifier {
   [[nodiscard]] VelocityAccelerationResult<Scalar> propose(Scalar command) noexcept {
     using std::isfinite;
     // The window and the references live in problem_ itself: shifted in place,
-    // not copied in from separate members every sample.
-    problem_.command[0] = problem_.command[1];
-    problem_.command[1] = problem_.command[2];
+    // not copied in from separate members every sample. The two loads stay apart
+    // (detail/register_barrier.hpp: one load of both could not be forwarded from
+    // the previous call's two stores).
+    const Scalar previous = problem_.command[1];
+    Scalar latest = problem_.command[2];
+    detail::register_barrier(latest);
+    problem_.command[0] = previous;
+    problem_.command[1] = latest;
     problem_.command[2] = command;
     VelocityAccelerationResult<Scalar> out;
     if (!isfinite(problem_.command[0]) || !isfinite(problem_.command[1]) || !isfinite(problem_.command[2])) {
