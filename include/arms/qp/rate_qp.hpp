@@ -893,15 +893,37 @@ template <typename Scalar, std::size_t N>
 
 //! What step 1 reads of a solve: phi_0, the active rows and the status (a
 //! RateQpSolution without phi_1, phi_2; small enough to come back in registers).
-//! phi0 fills the first 8 bytes alone, so that it comes back in a floating-point register in float too
-//! (the x86-64 calling convention returns an 8-byte group holding a float and an integer in an integer
-//! register, and the reference would cross to it and back on the path from one sample to the next).
+//! Its first 8 bytes hold floating-point values only, so that phi0 comes back in
+//! a floating-point register: the x86-64 calling convention returns an 8-byte
+//! group that holds a float and an integer in an integer register, and the
+//! reference would cross to it and back on its way from one sample to the next.
+//! In double phi0 fills them; in float a second, unused float does
+//! (RateQpFirst<float>). Made by first_of().
 template <typename Scalar>
 struct RateQpFirst {
-  alignas(8) Scalar phi0;
+  Scalar phi0;
   std::uint32_t active_rows;
   RateQpStatus status;
 };
+
+template <>
+struct RateQpFirst<float> {
+  float phi0;
+  float unused;  // never read: it keeps active_rows out of phi0's 8 bytes
+  std::uint32_t active_rows;
+  RateQpStatus status;
+};
+
+//! A RateQpFirst from its three fields (the float one has a fourth, left unset).
+template <typename Scalar>
+[[nodiscard, gnu::always_inline]] inline RateQpFirst<Scalar> first_of(Scalar phi0, std::uint32_t active_rows,
+                                                                      RateQpStatus status) noexcept {
+  RateQpFirst<Scalar> first;
+  first.phi0 = phi0;
+  first.active_rows = active_rows;
+  first.status = status;
+  return first;
+}
 
 //! The N = 3 hard path for step 1, out of line: solve3_from with the
 //! constants formed once, its answer in registers.
@@ -910,7 +932,7 @@ template <typename Scalar>
                                                             const Rate3Constants<Scalar>& k, Scalar d0, Scalar d1,
                                                             Scalar d2, Scalar p) noexcept {
   const RateQpSolution<Scalar, 3> s = solve3_from(problem, k, d0, d1, d2, p);
-  return {s.phi[0], s.active_rows, s.status};
+  return first_of(s.phi[0], s.active_rows, s.status);
 }
 
 }  // namespace detail
@@ -970,7 +992,7 @@ template <typename Scalar>
   const Scalar p = problem.ref1 - problem.ref2;
   if (detail::unmodified_is_feasible(d, p, problem.step_min, problem.step_max, problem.curvature_min,
                                      problem.curvature_max)) {
-    return {problem.command[0], 0, RateQpStatus::kUnmodified};
+    return first_of(problem.command[0], 0U, RateQpStatus::kUnmodified);
   }
   return detail::solve_first_modified3(problem, constants, d[0], d[1], d[2], p);
 }
