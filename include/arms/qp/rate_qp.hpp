@@ -892,13 +892,15 @@ template <typename Scalar, std::size_t N>
 }
 
 //! What step 1 reads of a solve: phi_0, the active rows and the status (a
-//! RateQpSolution without phi_1, phi_2; small enough to come back in registers).
-//! Its first 8 bytes hold floating-point values only, so that phi0 comes back in
-//! a floating-point register: the x86-64 calling convention returns an 8-byte
-//! group that holds a float and an integer in an integer register, and the
-//! reference would cross to it and back on its way from one sample to the next.
-//! In double phi0 fills them; in float a second, unused float does
-//! (RateQpFirst<float>). Made by first_of().
+//! RateQpSolution without phi_1, phi_2). On x86-64 System V (Linux, macOS) it
+//! comes back in registers, 8 bytes in each of two; its first 8 bytes hold
+//! floating-point values only, so that phi0 comes back in an SSE register (an
+//! 8-byte group holding a float and an integer comes back in an integer one,
+//! and the reference would cross to it and back on its way from one sample to
+//! the next). In double phi0 fills them; in float a second, unused float does
+//! (RateQpFirst<float>). Elsewhere the layout changes nothing: AAPCS64 returns
+//! it in x0, x1 in either type; AAPCS-VFP (Cortex-M7) and Windows x64 in
+//! memory. Made by first_of().
 template <typename Scalar>
 struct RateQpFirst {
   Scalar phi0;
@@ -909,7 +911,7 @@ struct RateQpFirst {
 template <>
 struct RateQpFirst<float> {
   float phi0;
-  float unused;  // never read: it keeps active_rows out of phi0's 8 bytes
+  float unused;  // never read (above)
   std::uint32_t active_rows;
   RateQpStatus status;
 };

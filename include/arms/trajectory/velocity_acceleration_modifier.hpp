@@ -85,9 +85,8 @@ class VelocityAccelerationModifier {
   [[nodiscard]] VelocityAccelerationResult<Scalar> propose(Scalar command) noexcept {
     using std::isfinite;
     // The window and the references live in problem_ itself: shifted in place,
-    // not copied in from separate members every sample. The two loads stay apart
-    // (detail/register_barrier.hpp: one load of both could not be forwarded from
-    // the previous call's two stores).
+    // not copied in from separate members every sample. The two loads are kept
+    // apart (detail/register_barrier.hpp says why).
     const Scalar previous = problem_.command[1];
     Scalar latest = problem_.command[2];
     detail::register_barrier(latest);
