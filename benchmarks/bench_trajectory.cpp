@@ -24,6 +24,7 @@
 //! that took those branches (computed once, outside the timed loop).
 #include <cstddef>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -127,31 +128,29 @@ const Realistic<Scalar>& realistic() {
   return data;
 }
 
+//! A recorded stream from rest at `initial`, analysed.
+template <typename Scalar>
+StepStream<Scalar> recorded_step(std::vector<Scalar> command, Scalar initial) {
+  StepStream<Scalar> out;
+  out.command = std::move(command);
+  out.initial = initial;
+  analyse(out);
+  return out;
+}
+
 //! The worst stream (bench_support.hpp): QP active with every row bound and
 //! braking at every sample. The counters report qp_active = braking =
 //! both = 1.
 template <typename Scalar>
 const StepStream<Scalar>& worst_step() {
-  static const StepStream<Scalar> stream = [] {
-    StepStream<Scalar> out;
-    out.command = worst_stream<Scalar>();
-    out.initial = worst_initial<Scalar>();
-    analyse(out);
-    return out;
-  }();
+  static const StepStream<Scalar> stream = recorded_step(worst_stream<Scalar>(), worst_initial<Scalar>());
   return stream;
 }
 
 //! The limit stream (bench_support.hpp): noise at the upper angle limit.
 template <typename Scalar>
 const StepStream<Scalar>& limit_step() {
-  static const StepStream<Scalar> stream = [] {
-    StepStream<Scalar> out;
-    out.command = limit_stream<Scalar>();
-    out.initial = limit_initial<Scalar>();
-    analyse(out);
-    return out;
-  }();
+  static const StepStream<Scalar> stream = recorded_step(limit_stream<Scalar>(), limit_initial<Scalar>());
   return stream;
 }
 

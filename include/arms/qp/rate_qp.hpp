@@ -394,6 +394,20 @@ template <typename Scalar>
   return tester.bits(u, u - previous, kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound));
 }
 
+//! The row tester of step_rows for the bounds vl, vh, al, ah: the velocity
+//! rows' scale is 4 eps max(|vl|, |vh|).
+template <typename Scalar>
+[[nodiscard, gnu::always_inline]] inline RowTester<Scalar> row_tester_of(Scalar vl, Scalar vh, Scalar al, Scalar ah) noexcept {
+  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
+  return RowTester<Scalar>(vl, vh, al, ah, kUlps * std::max(std::fabs(vl), std::fabs(vh)));
+}
+
+//! a_bound of step_rows: max(|al|, |ah|), the acceleration rows' scale floor.
+template <typename Scalar>
+[[nodiscard, gnu::always_inline]] inline Scalar acceleration_bound_of(Scalar al, Scalar ah) noexcept {
+  return std::max(std::fabs(al), std::fabs(ah));
+}
+
 //! N = 3, specialised: the same pieces, tests and clamps as the general
 //! backward pass (argmin, shift_and_add, argmin_shifted), formed by the same
 //! floating-point operations in the same order, so the result is the same
@@ -438,8 +452,8 @@ class Backward3 {
   const Scalar left_end = m2 - ah;  // the flat piece's start after a left piece
   const Scalar right_start = m2 - al;
   const Scalar flat_start = has_left ? left_end : -kInf;
-  // argmin(G_1'): the first piece whose half-derivative is >= 0 at its end
-  // (the last piece has no end and is never tested).
+  // argmin(G_1') over the real line: the first piece whose half-derivative
+  // is >= 0 at its end (the last piece has no end and is never tested).
   {
     Scalar slope = flat_slope;
     Scalar offset = flat_offset;
@@ -561,10 +575,10 @@ class Backward3 {
   }
 
   Scalar m2;  ///< argmin over [vl, vh] of G_2
-  Scalar u1;  ///< argmin of G_1 over the real line
   Scalar m1;  ///< argmin over [vl, vh] of G_1
 
  private:
+  Scalar u1;  // argmin of G_1 over the real line (m0() scans from it)
   Scalar vl, vh, al, ah;
   // G_1' as pieces P0, P1, P2 (slope, offset) from -inf, s1, s2 (s2 = +inf when it has two).
   struct PiecesOfG1 {
@@ -619,10 +633,8 @@ template <typename Scalar, std::size_t N>
   }
 
   // Forward pass: u_h = clamp(m_h, I(u_{h-1})), its rows as step_rows reports them.
-  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
-  const Scalar v_scale = kUlps * std::max(std::fabs(vl), std::fabs(vh));
-  const Scalar a_bound = std::max(std::fabs(al), std::fabs(ah));
-  const RowTester<Scalar> row_tester(vl, vh, al, ah, v_scale);
+  const Scalar a_bound = acceleration_bound_of(al, ah);
+  const RowTester<Scalar> row_tester = row_tester_of(vl, vh, al, ah);
   // The rows are collected in a local mask without branches: which rows
   // hold varies from sample to sample, and a branch per row was mispredicted
   // about once a sample on the worst stream.
@@ -665,10 +677,10 @@ struct Rate3Constants {
   Scalar w0{}, w1{}, w2{};        ///< the weights
   Scalar side_slope{};            ///< w2 + w1
   Scalar flat_slope{};            ///< 0 + w1
-  Scalar a_bound{};               ///< max(|al|, |ah|), the acceleration rows' scale floor
+  Scalar a_bound{};               ///< acceleration_bound_of(al, ah)
   Scalar slope_held1{};           ///< w0 + w1, G_0''s slope where u_1 is held and u_2 free
   Scalar slope_held2{};           ///< w0 + (w1 + w2), where both are held
-  RowTester<Scalar> row_tester{}; ///< the row tests, with v_scale = 4 eps max(|vl|, |vh|)
+  RowTester<Scalar> row_tester{}; ///< row_tester_of the bounds
 
   Rate3Constants() noexcept = default;
   [[gnu::always_inline]] explicit Rate3Constants(const RateQpProblem<Scalar, 3>& problem) noexcept
@@ -681,12 +693,10 @@ struct Rate3Constants {
         w2(problem.weight[2]),
         side_slope(problem.weight[2] + problem.weight[1]),
         flat_slope(Scalar(0) + problem.weight[1]),
-        a_bound(std::max(std::fabs(problem.curvature_min), std::fabs(problem.curvature_max))),
+        a_bound(acceleration_bound_of(problem.curvature_min, problem.curvature_max)),
         slope_held1(problem.weight[0] + problem.weight[1]),
         slope_held2(problem.weight[0] + (problem.weight[1] + problem.weight[2])),
-        row_tester(problem.step_min, problem.step_max, problem.curvature_min, problem.curvature_max,
-                   Scalar(4) * std::numeric_limits<Scalar>::epsilon() *
-                       std::max(std::fabs(problem.step_min), std::fabs(problem.step_max))) {}
+        row_tester(row_tester_of(problem.step_min, problem.step_max, problem.curvature_min, problem.curvature_max)) {}
 };
 
 //! G_0'(x)/2 at a point x of I_0 and the optimal u_1, u_2 from it (solve3_from).
