@@ -58,15 +58,18 @@
 //!
 //! ## Bounded work per call (N = 3)
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
-//! Otherwise: m_2 and m_1 (2 divisions, at most 2 piece tests,
+//! Otherwise: m_2 and m_1 (1 product, at most 2 piece tests,
 //! detail::Backward3), at most 3 evaluations of G_0' (6 clamps and 3 products
-//! each) and 1 division, and the 12 row checks (packed, two or four at a
-//! time, where SSE2 is there: detail::RowTester). An infeasible start (only
-//! from an invalid state) takes the backward reading instead: 3 divisions, at
-//! most 2 + 4 piece tests and a forward pass of 3 clamps. No loop runs more
-//! than 3 times; nothing depends on the history. Counted per call on the
-//! README's streams by benchmarks/bench_instructions.cpp (its instruction
-//! table).
+//! each) and 1 more product, and the 12 row checks (packed, two or four at a
+//! time, where SSE2 is there: detail::RowTester). No division: every root
+//! divides by a slope, a sum of weights, and the reciprocals of the five
+//! slopes met are formed once per configuration (detail::Rate3Constants); a
+//! division's latency was the longest step on the path through the hard path
+//! (README, Speed). An infeasible start (only from an invalid state) takes
+//! the backward reading instead: 2 divisions, at most 2 + 4 piece tests and a
+//! forward pass of 3 clamps. No loop runs more than 3 times; nothing depends
+//! on the history. Counted per call on the README's streams by
+//! benchmarks/bench_instructions.cpp (its instruction table).
 //!
 //! Facts of the per-joint contract that this solver keeps bit-exact:
 //!  * if e = 0 is feasible the answer is e = 0 and phi_h == c_h to the last
@@ -174,7 +177,9 @@ struct PieceList {
 //! The minimiser over the real line of the convex piecewise quadratic whose
 //! half-derivative is `g`: the first point where g reaches 0 (g is
 //! nondecreasing and every slope is > 0, so it exists). At most count - 1
-//! comparisons and one division.
+//! comparisons; the root is -offset times the reciprocal of the slope (a
+//! slope is a sum of weights, so the N = 3 reading forms its reciprocals once
+//! per configuration and multiplies: no division on its per-sample path).
 template <typename Scalar, std::size_t Capacity>
 [[nodiscard]] Scalar argmin(const PieceList<Scalar, Capacity>& g) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
@@ -185,7 +190,7 @@ template <typename Scalar, std::size_t Capacity>
     if (g.slope[i] * end + g.offset[i] >= Scalar(0)) break;
   }
   if (i + 1 == g.count) end = kInf;
-  const Scalar root = -g.offset[i] / g.slope[i];
+  const Scalar root = -g.offset[i] * (Scalar(1) / g.slope[i]);
   return std::min(std::max(root, g.start[i]), end);
 }
 
@@ -298,7 +303,8 @@ void backward(const std::array<Scalar, N>& d, const std::array<Scalar, N>& weigh
     list[0].offset[0] = -w * d[N - 1];
     list[0].count = 1;
   }
-  Scalar unclamped = argmin(list[0]);
+  // G_{N-1}'/2 = w (u - d_{N-1}) has its root at d_{N-1}, exactly.
+  Scalar unclamped = d[N - 1];
   for (int h = kN - 1;; --h) {
     const PieceList<Scalar, kMaxPieces>& g = list[current];
     const Scalar mh = std::min(std::max(unclamped, vl), vh);
@@ -416,30 +422,33 @@ template <typename Scalar>
 //! piece, so G_1' is one of three layouts ([left, flat, right] less the far
 //! branch when m_2 was clamped) and its minimiser is chosen by at most two
 //! tests; G_0' is scanned as it is generated, without being stored. Each
-//! minimiser divides once, after its piece is chosen: 3 divisions in all (the
-//! chosen piece's root -offset / slope is the quotient the general pass
-//! forms). m_2 and m_1 depend on the commands only, not on theta_ref[k-1],
-//! so only the scan of G_0' and its one division are on the path from one
-//! sample's reference to the next. Always inlined into solve(): as a call it
+//! minimiser is found once its piece is chosen: m_2 from d_2 itself, m_1 by
+//! the product with the reciprocal of its piece's slope (formed once, by the
+//! division argmin forms: the same bits), m_0 by one division. m_2 and m_1
+//! depend on the commands only, not on theta_ref[k-1], so only the scan of
+//! G_0' and its one division are on the path from one sample's reference to
+//! the next. Always inlined into solve(): as a call it
 //! spilled its pieces and the minimisers to memory (about 20 instructions of
 //! the hard path).
-//! Bounded work: 3 divisions, at most 2 + 4 piece tests, no loop.
+//! Bounded work: 1 product for m_1, 1 division for m_0, at most 2 + 4 piece
+//! tests, no loop.
 template <typename Scalar>
 class Backward3 {
  public:
   //! m_2, m_1 and the pieces of G_1' from the commands' differences d1, d2
   //! (no theta_ref in them).
   //! side_slope = w2 + w1 and flat_slope = 0 + w1 are G_1''s slopes (the
-  //! general pass's expressions; they depend on the weights only).
+  //! general pass's expressions; they depend on the weights only), and
+  //! side_inverse, flat_inverse their reciprocals 1 / slope.
   [[gnu::always_inline]] Backward3(Scalar d1, Scalar d2, Scalar w1, Scalar w2, Scalar side_slope, Scalar flat_slope,
-                                   Scalar vl_, Scalar vh_, Scalar al_, Scalar ah_) noexcept
+                                   Scalar side_inverse, Scalar flat_inverse, Scalar vl_, Scalar vh_, Scalar al_,
+                                   Scalar ah_) noexcept
       : vl(vl_), vh(vh_), al(al_), ah(ah_) {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   const Scalar wd1 = w1 * d1;
-  // G_2' (one piece) and its minimiser (argmin of one piece: max with -inf
-  // and min with +inf leave the root as it is).
+  // G_2' (one piece, w2 (u - d2)) and its minimiser, d2 (the general pass's).
   const Scalar o2 = -w2 * d2;
-  const Scalar u2 = -o2 / w2;
+  const Scalar u2 = d2;
   m2 = std::min(std::max(u2, vl), vh);
   // G_1' as shift_and_add lays it out: pieces [left, flat, right] with starts
   // [-inf, m2 - ah, m2 - al], less the far branch when m_2 was clamped (then
@@ -455,12 +464,12 @@ class Backward3 {
   // argmin(G_1') over the real line: the first piece whose half-derivative
   // is >= 0 at its end (the last piece has no end and is never tested).
   {
-    Scalar slope = flat_slope;
+    Scalar inverse = flat_inverse;
     Scalar offset = flat_offset;
     Scalar start = flat_start;
     Scalar end = kInf;
     if (has_left && side_slope * left_end + left_offset >= Scalar(0)) {
-      slope = side_slope;
+      inverse = side_inverse;
       offset = left_offset;
       start = -kInf;
       end = left_end;
@@ -468,12 +477,12 @@ class Backward3 {
       if (flat_slope * right_start + flat_offset >= Scalar(0)) {
         end = right_start;
       } else {
-        slope = side_slope;
+        inverse = side_inverse;
         offset = right_offset;
         start = right_start;
       }
     }
-    u1 = std::min(std::max(-offset / slope, start), end);
+    u1 = std::min(std::max(-offset * inverse, start), end);
   }
   m1 = std::min(std::max(u1, vl), vh);
   // G_1' as three pieces P0, P1, P2 with starts -inf, s1, s2. When m_2 was
@@ -592,8 +601,10 @@ template <typename Scalar>
 [[gnu::always_inline]] inline void backward3(const std::array<Scalar, 3>& d, const std::array<Scalar, 3>& weight,
                                              Scalar vl, Scalar vh, Scalar al, Scalar ah,
                                              std::array<Scalar, 3>& m) noexcept {
-  const Backward3<Scalar> tail(d[1], d[2], weight[1], weight[2], weight[2] + weight[1], Scalar(0) + weight[1], vl, vh,
-                               al, ah);
+  const Scalar side_slope = weight[2] + weight[1];
+  const Scalar flat_slope = Scalar(0) + weight[1];
+  const Backward3<Scalar> tail(d[1], d[2], weight[1], weight[2], side_slope, flat_slope, Scalar(1) / side_slope,
+                               Scalar(1) / flat_slope, vl, vh, al, ah);
   m = {tail.m0(weight[0], weight[0] * d[0]), tail.m1, tail.m2};
 }
 
@@ -669,17 +680,24 @@ template <typename Scalar, std::size_t N>
 
 //! What the N = 3 hard path takes of a problem besides its commands and
 //! references: the bounds, the weights and what is formed from them alone, by
-//! the expressions the general pass uses (so the same bits). Formed once per
-//! configuration by the trajectory modifier, or per call by solve().
+//! the expressions the general pass uses (so the same bits), and the
+//! reciprocals of the five slopes the hard path's roots divide by, so that it
+//! multiplies instead (its 5 divisions are off the data's path). Formed once
+//! per configuration by the trajectory modifier, or per call by solve().
 template <typename Scalar>
 struct Rate3Constants {
   Scalar vl{}, vh{}, al{}, ah{};  ///< step_min, step_max, curvature_min, curvature_max
   Scalar w0{}, w1{}, w2{};        ///< the weights
   Scalar side_slope{};            ///< w2 + w1
   Scalar flat_slope{};            ///< 0 + w1
+  Scalar side_inverse{};          ///< 1 / side_slope
+  Scalar flat_inverse{};          ///< 1 / flat_slope
   Scalar a_bound{};               ///< acceleration_bound_of(al, ah)
   Scalar slope_held1{};           ///< w0 + w1, G_0''s slope where u_1 is held and u_2 free
   Scalar slope_held2{};           ///< w0 + (w1 + w2), where both are held
+  Scalar w0_inverse{};            ///< 1 / w0
+  Scalar held1_inverse{};         ///< 1 / slope_held1
+  Scalar held2_inverse{};         ///< 1 / slope_held2
   RowTester<Scalar> row_tester{}; ///< row_tester_of the bounds
 
   Rate3Constants() noexcept = default;
@@ -693,9 +711,14 @@ struct Rate3Constants {
         w2(problem.weight[2]),
         side_slope(problem.weight[2] + problem.weight[1]),
         flat_slope(Scalar(0) + problem.weight[1]),
+        side_inverse(Scalar(1) / side_slope),
+        flat_inverse(Scalar(1) / flat_slope),
         a_bound(acceleration_bound_of(problem.curvature_min, problem.curvature_max)),
         slope_held1(problem.weight[0] + problem.weight[1]),
         slope_held2(problem.weight[0] + (problem.weight[1] + problem.weight[2])),
+        w0_inverse(Scalar(1) / w0),
+        held1_inverse(Scalar(1) / slope_held1),
+        held2_inverse(Scalar(1) / slope_held2),
         row_tester(row_tester_of(problem.step_min, problem.step_max, problem.curvature_min, problem.curvature_max)) {}
 };
 
@@ -729,8 +752,9 @@ template <typename Scalar>
 //! and I_0 spans at most ah - al too; so between the regime at lo0 (which ends
 //! at b1) and the one at hi0 (which starts at b2 >= b1) lies at most one more,
 //! found at their midpoint. The root is on the first of these lines that
-//! reaches 0 within its span, or at a jump between two of them. Bounded work:
-//! at most one more evaluation of G_0' and 1 division; no loop.
+//! reaches 0 within its span, or at a jump between two of them; the root on a
+//! line is taken with the reciprocal of its slope (Rate3Constants). Bounded
+//! work: at most one more evaluation of G_0' and 1 product; no loop.
 template <typename Scalar>
 [[gnu::always_inline]] inline Scalar inside3(const Forward3<Scalar>& at_hi, const Forward3<Scalar>& at_lo, Scalar lo0,
                                              Scalar hi0, Scalar m1, Scalar m2, Scalar d0, Scalar d1, Scalar d2,
@@ -740,6 +764,9 @@ template <typename Scalar>
   const Scalar ah = k.ah;
   const auto slope = [&](const Forward3<Scalar>& f) noexcept {
     return f.u1 == m1 ? k.w0 : (f.u2 == m2 ? k.slope_held1 : k.slope_held2);
+  };
+  const auto inverse = [&](const Forward3<Scalar>& f) noexcept {  // 1 / slope(f)
+    return f.u1 == m1 ? k.w0_inverse : (f.u2 == m2 ? k.held1_inverse : k.held2_inverse);
   };
   // Where the regime at lo0 ends.
   Scalar b1;
@@ -753,7 +780,7 @@ template <typename Scalar>
   const Scalar slope_lo = slope(at_lo);
   if (b1 >= hi0 || at_lo.slope_sign + slope_lo * (b1 - lo0) >= Scalar(0)) {
     // On the line at lo0, before it ends.
-    return std::min(std::max(lo0 - at_lo.slope_sign / slope_lo, lo0), std::min(b1, hi0));
+    return std::min(std::max(lo0 - at_lo.slope_sign * inverse(at_lo), lo0), std::min(b1, hi0));
   }
   // Where the regime at hi0 starts.
   Scalar b2;
@@ -772,11 +799,11 @@ template <typename Scalar>
     const Forward3<Scalar> at_mid = forward3(mid, m1, m2, d0, d1, d2, k);
     const Scalar slope_mid = slope(at_mid);
     if (at_mid.slope_sign + slope_mid * (b2 - mid) >= Scalar(0)) {
-      return std::min(std::max(mid - at_mid.slope_sign / slope_mid, b1), b2);
+      return std::min(std::max(mid - at_mid.slope_sign * inverse(at_mid), b1), b2);
     }
   }
   // On the line at hi0, from where it starts (a root before that is the jump at b2).
-  return std::min(std::max(hi0 - at_hi.slope_sign / slope(at_hi), b2), hi0);
+  return std::min(std::max(hi0 - at_hi.slope_sign * inverse(at_hi), b2), hi0);
 }
 
 //! The N = 3 hard path (the fast path has failed), from the first differences
@@ -807,10 +834,11 @@ template <typename Scalar>
 //! noise the QP smooths: 80 % of the modified samples of one that rests at
 //! an angle limit with 1e-4 rad of noise) inside3 finds the root from the two
 //! evaluations and at most one more.
-//! Bounded work, whatever the data: m_2 and m_1 (2 divisions, at most 2
+//! Bounded work, whatever the data: m_2 and m_1 (1 product, at most 2
 //! piece tests), at most 3 evaluations of G_0' (6 clamps and 3 products each)
-//! and 1 division, and the 12 row tests; no loop. An infeasible start (only
-//! from an invalid state) takes solve_modified_from instead.
+//! and 1 more product, and the 12 row tests; no loop and no division. An
+//! infeasible start (only from an invalid state) takes solve_modified_from
+//! instead.
 template <typename Scalar>
 [[gnu::always_inline]] inline RateQpSolution<Scalar, 3> solve3_from(const RateQpProblem<Scalar, 3>& problem,
                                                                      const Rate3Constants<Scalar>& k, Scalar d0,
@@ -822,7 +850,8 @@ template <typename Scalar>
   const Scalar lo0 = std::max(vl, p + al);
   const Scalar hi0 = std::min(vh, p + ah);
   if (!(lo0 <= hi0)) return solve_modified_from(problem, std::array<Scalar, 3>{d0, d1, d2}, p);
-  const Backward3<Scalar> tail(d1, d2, k.w1, k.w2, k.side_slope, k.flat_slope, vl, vh, al, ah);
+  const Backward3<Scalar> tail(d1, d2, k.w1, k.w2, k.side_slope, k.flat_slope, k.side_inverse, k.flat_inverse, vl, vh,
+                               al, ah);
   const Scalar m1 = tail.m1;
   const Scalar m2 = tail.m2;
   const Forward3<Scalar> at_hi = forward3(hi0, m1, m2, d0, d1, d2, k);
@@ -961,7 +990,8 @@ template <typename Scalar>
 //! @note Bounded work (the maximum per call, whatever the data): the fast
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
 //!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
-//!       2(N-1-h)+1 pieces with one division each, and the forward pass of N
+//!       2(N-1-h)+1 pieces with one division each (N - 1 for N > 1: G_{N-1}
+//!       has its root at d_{N-1}), and the forward pass of N
 //!       clamps. No loop runs more than 2N - 1 times. N = 3 reads the
 //!       programme forwards instead (the file comment): no loop at all.
 template <typename Scalar, std::size_t N>
