@@ -66,10 +66,11 @@
 //! slopes met are formed once per configuration (detail::Rate3Constants); a
 //! division's latency was the longest step on the path through the hard path
 //! (README, Speed). An infeasible start (only from an invalid state) takes
-//! the backward reading instead: 2 divisions, at most 2 + 4 piece tests and a
-//! forward pass of 3 clamps. No loop runs more than 3 times; nothing depends
-//! on the history. Counted per call on the README's streams by
-//! benchmarks/bench_instructions.cpp (its instruction table).
+//! the backward reading instead: 3 divisions (the two reciprocals it forms
+//! and m_0's), at most 2 + 4 piece tests and a forward pass of 3 clamps. No
+//! loop runs more than 3 times; nothing depends on the history. Counted per
+//! call on the README's streams by benchmarks/bench_instructions.cpp (its
+//! instruction table).
 //!
 //! Facts of the per-joint contract that this solver keeps bit-exact:
 //!  * if e = 0 is feasible the answer is e = 0 and phi_h == c_h to the last
