@@ -251,7 +251,8 @@ def solve_rate_qp(command: Sequence[float], ref1: float, ref2: float, step_min: 
                   weight: Sequence[float] = (1.0, 1.0, 1.0)) -> RateQpSolution:
     """Step 1's QP (eq. (2)) exactly: command = (theta_cmd[k-2], theta_cmd[k-1], theta_cmd[k]) rad,
     ref1/ref2 = theta_ref[k-1]/theta_ref[k-2] rad, step bounds T vmin < 0 < T vmax (rad),
-    curvature bounds T^2 amin < 0 < T^2 amax (rad), weight = (1, w1, w2)."""
+    curvature bounds T^2 amin < 0 < T^2 amax (rad), weight = (1, w1, w2), each in [1e-6, 1e6]
+    (ValueError otherwise)."""
 
 class PsmcGains:
     """eq. (4): M kg m^2, B Nm s/rad, K Nm/rad, L Nm/(rad s), J s^2, H s, F Nm."""

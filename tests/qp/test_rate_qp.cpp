@@ -789,10 +789,13 @@ TEST(RateQp, SolvesSlightlyInvalidButFeasibleState) {
 }
 
 
-// The N = 3 backward pass (divisions first, detail::backward3) against the general one (detail::backward),
-// bit for bit, in double and float, on random and degenerate instances (the degenerate ones make the ties
-// and the clamped minimisers where the two could part). The oracle tests above check the answer; this one
-// checks that the fast pass is the general pass.
+// The N = 3 backward pass (detail::backward3, and detail::Backward3 with the reciprocals that
+// detail::Rate3Constants forms once per configuration) against the general one (detail::backward), bit for
+// bit, in double and float, on random and degenerate instances (the degenerate ones make the ties and the
+// clamped minimisers where the two could part). The oracle tests above check the answer; this one checks
+// that the fast pass is the general pass, and that each reciprocal the hard path multiplies by is the
+// quotient 1 / slope of the slope the general pass forms (a reciprocal one ulp off leaves the answer within
+// the oracle's tolerance, so only this comparison would see it).
 template <typename Scalar>
 void check_backward3_is_general(long count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -809,10 +812,35 @@ void check_backward3_is_general(long count, std::uint64_t seed) {
     std::array<Scalar, 3> fast{}, general{};
     qp::detail::backward3(diff, weight, vl, vh, al, ah, fast);
     qp::detail::backward(diff, weight, vl, vh, al, ah, general);
+    qp::RateQpProblem<Scalar, 3> q{};
+    q.weight = weight;
+    q.step_min = vl;
+    q.step_max = vh;
+    q.curvature_min = al;
+    q.curvature_max = ah;
+    const qp::detail::Rate3Constants<Scalar> k(q);
+    const qp::detail::Backward3<Scalar> tail(diff[1], diff[2], k.w1, k.w2, k.side_slope, k.flat_slope, k.side_inverse,
+                                             k.flat_inverse, k.vl, k.vh, k.al, k.ah);
+    const std::array<Scalar, 3> formed_once = {tail.m0(k.w0, k.w0 * diff[0]), tail.m1, tail.m2};
+    const auto same = [](Scalar a, Scalar b) { return arms::detail::exactly_equal(a, b) && std::signbit(a) == std::signbit(b); };
     for (int h = 0; h < 3; ++h) {
-      ASSERT_TRUE(arms::detail::exactly_equal(fast[idx(h)], general[idx(h)]) &&
-                  std::signbit(fast[idx(h)]) == std::signbit(general[idx(h)]))
+      ASSERT_TRUE(same(fast[idx(h)], general[idx(h)]))
           << "instance " << n << ", m_" << h << ": " << fast[idx(h)] << " vs " << general[idx(h)] << "\n" << describe(d);
+      ASSERT_TRUE(same(formed_once[idx(h)], general[idx(h)]))
+          << "instance " << n << ", m_" << h << " from Rate3Constants: " << formed_once[idx(h)] << " vs "
+          << general[idx(h)] << "\n" << describe(d);
+    }
+    // The slopes as the general pass forms them: G_1''s side and flat pieces (shift_and_add adds w_1 to
+    // G_2''s slope w_2, or to 0) and G_0''s lines where u_1 is free, held with u_2 free, and both held
+    // (argmin_shifted adds w_0 to G_1''s flat and side slopes).
+    const Scalar side = weight[2] + weight[1];
+    const Scalar flat = Scalar(0) + weight[1];
+    const Scalar reciprocals[5] = {Scalar(1) / side, Scalar(1) / flat, Scalar(1) / weight[0],
+                                   Scalar(1) / (flat + weight[0]), Scalar(1) / (side + weight[0])};
+    const Scalar formed[5] = {k.side_inverse, k.flat_inverse, k.w0_inverse, k.held1_inverse, k.held2_inverse};
+    for (int r = 0; r < 5; ++r) {
+      ASSERT_TRUE(same(formed[r], reciprocals[r])) << "instance " << n << ", reciprocal " << r << ": " << formed[r]
+                                                   << " vs " << reciprocals[r] << "\n" << describe(d);
     }
   }
 }

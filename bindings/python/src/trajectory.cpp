@@ -158,7 +158,9 @@ void bind_trajectory(py::module_& m) {
           if (!finite(c)) throw py::value_error("command must be finite");
         }
         for (double w : weight) {
-          if (!(finite(w) && w > 0.0)) throw py::value_error("weights must be finite and positive");
+          if (!(w >= arms::kMinWeight && w <= arms::kMaxWeight)) {
+            throw py::value_error("weights must lie in [1e-6, 1e6] (kMinWeight, kMaxWeight)");
+          }
         }
         if (!finite(ref1) || !finite(ref2)) throw py::value_error("ref1 and ref2 must be finite");
         if (!(finite(step_min) && finite(step_max) && step_min < 0.0 && step_max > 0.0)) {
@@ -183,7 +185,8 @@ void bind_trajectory(py::module_& m) {
       "Step 1's QP alone (eq. (2)), solved exactly in closed form. command: (theta_cmd[k-2], theta_cmd[k-1], "
       "theta_cmd[k]) rad; ref1, ref2: theta_ref[k-1], theta_ref[k-2] rad; step bounds T vmin < 0 < T vmax "
       "(rad); curvature bounds T^2 amin < 0 < T^2 amax (rad); weight: (1, w1, w2). Minimises e0^2 + w1 (e1-e0)^2 + "
-      "w2 (e2-e1)^2 with phi_h = command[h] + e_h. ValueError on non-finite input or bounds of the wrong sign.");
+      "w2 (e2-e1)^2 with phi_h = command[h] + e_h, weights in [1e-6, 1e6]. ValueError on non-finite input, weights "
+      "outside that range or bounds of the wrong sign.");
 }
 
 }  // namespace arms_python

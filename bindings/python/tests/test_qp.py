@@ -99,3 +99,8 @@ def test_qp_rejects_bad_bounds():
         ac.solve_rate_qp([0, np.nan, 0], 0, 0, -0.01, 0.01, -1, 1)
     with pytest.raises(ValueError):
         ac.solve_rate_qp([0, 0, 0], 0, 0, -0.01, 0.01, -1, 1, weight=(1, 0, 1))
+    # A subnormal weight (its reciprocal, which the solver multiplies by, is infinite) and one beyond the range.
+    with pytest.raises(ValueError):
+        ac.solve_rate_qp([0, 0, 0], 0, 0, -0.01, 0.01, -1, 1, weight=(1, 1e-320, 1))
+    with pytest.raises(ValueError):
+        ac.solve_rate_qp([0, 0, 0], 0, 0, -0.01, 0.01, -1, 1, weight=(1, 1, 1e7))

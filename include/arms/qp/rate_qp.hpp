@@ -34,7 +34,8 @@
 //!    most 2(N-1-h)+1 pieces.
 //!
 //! The solver builds G_{N-1}', ..., G_0' backwards (each piece a slope and an
-//! offset), finds each m_h by one scan of its pieces, then runs the forward
+//! offset), finds each m_h by one scan of its pieces (m_{N-1} is d_{N-1}
+//! itself: G_{N-1} has one piece), then runs the forward
 //! pass u_h = clamp(m_h, I(u_{h-1})). Cost: O(N^2) flops, no iteration, no
 //! branch whose count depends on the data beyond the fixed piece scans; for
 //! N = 3 at most 1 + 3 + 5 pieces. The answer is exact (the KKT conditions
@@ -53,19 +54,21 @@
 //! on one of at most three lines that the evaluations identify
 //! (detail::inside3). The same optimum as the backward reading, by other
 //! roundings: the tests hold the two to 16 ulps of the angle scale (they part
-//! by at most 1.5 ulps, on about 1 instance in 10^4) and both to the
-//! brute-force oracle.
+//! by a few ulps, on about 1 instance in 10^3) and both to the brute-force
+//! oracle.
 //!
 //! ## Bounded work per call (N = 3)
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
-//! Otherwise: m_2 and m_1 (1 product, at most 2 piece tests,
+//! Otherwise: m_2 and m_1 (m_1's root by 1 product, at most 2 piece tests,
 //! detail::Backward3), at most 3 evaluations of G_0' (6 clamps and 3 products
-//! each) and 1 more product, and the 12 row checks (packed, two or four at a
-//! time, where SSE2 is there: detail::RowTester). No division: every root
-//! divides by a slope, a sum of weights, and the reciprocals of the five
-//! slopes met are formed once per configuration (detail::Rate3Constants); a
-//! division's latency was the longest step on the path through the hard path
-//! (README, Speed). An infeasible start (only from an invalid state) takes
+//! each) and 1 more product for a root inside I_0, and the 12 row checks (packed, two or four at a
+//! time, where SSE2 is there: detail::RowTester). No division, where the
+//! constants are formed once (the trajectory modifier's solve_first): each
+//! root would divide by a slope, a sum of weights, and the reciprocals of the
+//! five slopes met are formed with the constants instead
+//! (detail::Rate3Constants); a division's latency was the longest step on the
+//! path through the hard path (README, Speed). solve() forms the constants,
+//! and so the 5 divisions, on every call (off the data's path). An infeasible start (only from an invalid state) takes
 //! the backward reading instead: 3 divisions (the two reciprocals it forms
 //! and m_0's), at most 2 + 4 piece tests and a forward pass of 3 clamps. No
 //! loop runs more than 3 times; nothing depends on the history. Counted per
@@ -180,7 +183,9 @@ struct PieceList {
 //! nondecreasing and every slope is > 0, so it exists). At most count - 1
 //! comparisons; the root is -offset times the reciprocal of the slope (a
 //! slope is a sum of weights, so the N = 3 reading forms its reciprocals once
-//! per configuration and multiplies: no division on its per-sample path).
+//! per configuration and multiplies: no division on its per-sample path; this
+//! pass forms the same reciprocal, so that the two agree bit for bit, at the
+//! cost of one more rounding than a quotient for other N).
 template <typename Scalar, std::size_t Capacity>
 [[nodiscard]] Scalar argmin(const PieceList<Scalar, Capacity>& g) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
@@ -796,7 +801,7 @@ template <typename Scalar>
   b2 = std::min(std::max(b2, b1), hi0);
   if (b2 > b1) {
     // One more regime on (b1, b2): its line, from its midpoint.
-    const Scalar mid = b1 + (b2 - b1) / Scalar(2);
+    const Scalar mid = b1 + (b2 - b1) * Scalar(0.5);
     const Forward3<Scalar> at_mid = forward3(mid, m1, m2, d0, d1, d2, k);
     const Scalar slope_mid = slope(at_mid);
     if (at_mid.slope_sign + slope_mid * (b2 - mid) >= Scalar(0)) {
@@ -835,9 +840,10 @@ template <typename Scalar>
 //! noise the QP smooths: 80 % of the modified samples of one that rests at
 //! an angle limit with 1e-4 rad of noise) inside3 finds the root from the two
 //! evaluations and at most one more.
-//! Bounded work, whatever the data: m_2 and m_1 (1 product, at most 2
-//! piece tests), at most 3 evaluations of G_0' (6 clamps and 3 products each)
-//! and 1 more product, and the 12 row tests; no loop and no division. An
+//! Bounded work, whatever the data: m_2 and m_1 (m_1's root by 1 product, at
+//! most 2 piece tests), at most 3 evaluations of G_0' (6 clamps and 3
+//! products each) and 1 more product for a root inside I_0, and the 12 row
+//! tests; no loop and no division (the reciprocals come with `k`). An
 //! infeasible start (only from an invalid state) takes solve_modified_from
 //! instead.
 template <typename Scalar>
@@ -981,8 +987,11 @@ template <typename Scalar>
 
 //! Solves the step-1 QP exactly. O(N^2), no heap, no iteration.
 //! @param problem the instance; its bounds must satisfy step_min < 0 < step_max
-//!        and curvature_min < 0 < curvature_max, weights > 0 (the trajectory
-//!        modifier validates them once, not per sample).
+//!        and curvature_min < 0 < curvature_max, weights in [1e-6, 1e6]
+//!        (TrajectorySettings' kMinWeight, kMaxWeight: the roots multiply by
+//!        reciprocals of sums of weights, which a subnormal weight would make
+//!        infinite). The trajectory modifier validates them once, not per
+//!        sample.
 //! @note Paper eq. (1)-(2). Overflow: every difference and product formed is
 //!       bounded by the magnitudes TrajectorySettings::validate() admits
 //!       (|angles| <= the joint's range, T |v|, T^2 |a| <= kMaxMagnitude,
@@ -990,10 +999,9 @@ template <typename Scalar>
 //!       commands into that range.
 //! @note Bounded work (the maximum per call, whatever the data): the fast
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
-//!       (step h writes at most 2(N-h)+1 pieces), N piece scans of at most
-//!       2(N-1-h)+1 pieces with one division each (N - 1 for N > 1: G_{N-1}
-//!       has its root at d_{N-1}), and the forward pass of N
-//!       clamps. No loop runs more than 2N - 1 times. N = 3 reads the
+//!       (step h writes at most 2(N-h)+1 pieces), N - 1 piece scans of at
+//!       most 2(N-1-h)+1 pieces with one division each (G_{N-1} has its root
+//!       at d_{N-1}), and the forward pass of N clamps. No loop runs more than 2N - 1 times. N = 3 reads the
 //!       programme forwards instead (the file comment): no loop at all.
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
