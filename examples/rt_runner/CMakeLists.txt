@@ -22,5 +22,5 @@ if(ARMS_BUILD_TESTS)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/test/${_case}
                    -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/scenarios/stand_and_look.csv
                    -P ${PROJECT_SOURCE_DIR}/tests/cli/rt_runner_test.cmake)
-  set_tests_properties(cli.rt_runner.${_case} PROPERTIES TIMEOUT 120)
+  set_tests_properties(cli.rt_runner.${_case} PROPERTIES TIMEOUT 120 RESOURCE_LOCK arms_rt_runner)
 endif()

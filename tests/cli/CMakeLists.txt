@@ -64,6 +64,9 @@ foreach(case IN LISTS ARMS_RT_RUNNER_CASES)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/rt_runner_test.cmake)
 endforeach()
 set_tests_properties(cli.rt_runner.run cli.rt_runner.run_scenario cli.rt_runner.estop PROPERTIES TIMEOUT 120)
+# One real-time run at a time: each starts three SCHED_FIFO threads (where permitted) on a 2-core machine.
+set_tests_properties(cli.rt_runner.run cli.rt_runner.run_scenario cli.rt_runner.estop cli.rt_runner.fault_summary
+                     PROPERTIES RESOURCE_LOCK arms_rt_runner)
 
 # arms_scenario (examples/scenario) and arms_modes (examples/modes): usage messages, option
 # values, the bounded --check.

@@ -5,6 +5,12 @@
 # virtual; the runs check that the statistics are printed and the log written.
 include(${CMAKE_CURRENT_LIST_DIR}/replay_common.cmake)
 
+# The runs' watchdog timeout, ms. Not a latency threshold either: on this project's 2-core
+# virtual machine, with another test beside it, the servo thread was once descheduled for 26 ms,
+# which a 20 ms watchdog turned into a trip (exit 1, `stopped: watchdog timeout`). The trip
+# itself is tested by drivers' test_watchdog.
+set(WATCHDOG_MS 100)
+
 set(MOTORS theta11 theta12 theta13 theta21 theta22 theta23 theta31 theta32 theta33 theta41 theta42 theta_w)
 set(LOG_HEADER "t,seq,board")
 foreach(m IN LISTS MOTORS)
@@ -79,14 +85,14 @@ if(CASE STREQUAL "help")
   endif()
 elseif(CASE STREQUAL "run")
   # The contract's CI run: 2 s on the mock backend with the built-in scenario.
-  replay(ARGS --duration 2 --backend mock --log ${WORK_DIR}/log.csv --watchdog-ms 20)
+  replay(ARGS --duration 2 --backend mock --log ${WORK_DIR}/log.csv --watchdog-ms ${WATCHDOG_MS})
   expect_run(${WORK_DIR}/log.csv 1000)
 elseif(CASE STREQUAL "run_scenario")
-  replay(ARGS --duration 1 --scenario ${SCENARIO} --log ${WORK_DIR}/log.csv --log-every 8 --watchdog-ms 20)
+  replay(ARGS --duration 1 --scenario ${SCENARIO} --log ${WORK_DIR}/log.csv --log-every 8 --watchdog-ms ${WATCHDOG_MS})
   expect_run(${WORK_DIR}/log.csv 250)
 elseif(CASE STREQUAL "estop")
   # SIGINT is the emergency stop: the run ends early, tripped, exit 1, statistics still printed.
-  execute_process(COMMAND sh -c "\"${REPLAY}\" --duration 60 --watchdog-ms 20 --log \"${WORK_DIR}/log.csv\" & pid=$!; sleep 2; kill -INT $pid; wait $pid"
+  execute_process(COMMAND sh -c "\"${REPLAY}\" --duration 60 --watchdog-ms ${WATCHDOG_MS} --log \"${WORK_DIR}/log.csv\" & pid=$!; sleep 2; kill -INT $pid; wait $pid"
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc STREQUAL "1" OR NOT out MATCHES "stopped: emergency stop" OR NOT out MATCHES "\nservo ")
     fail("SIGINT did not stop the run with the emergency stop")
@@ -107,7 +113,7 @@ elseif(CASE STREQUAL "fault_summary")
   # A fault bit that is set shows in the summary with its name: a scenario whose target is
   # out of Arm 2's reach sets target_unreachable on theta21..theta23 from the first sample.
   write_input(far.csv "t,a1x,a1y,a1z,a1h,a2x,a2y,a2z,a3x,a3y,a3z,a4x,a4y,a4z,wheel_rate\n0,0.4,0,-0.19,0,0,-0.16,-2,0.05,0.2,-0.25,0.2,0,0.11,0\n0.5,0.4,0,-0.19,0,0,-0.16,-2,0.05,0.2,-0.25,0.2,0,0.11,0\n")
-  replay(ARGS --duration 0.2 --scenario ${far.csv} --log ${WORK_DIR}/log.csv --watchdog-ms 20)
+  replay(ARGS --duration 0.2 --scenario ${far.csv} --log ${WORK_DIR}/log.csv --watchdog-ms ${WATCHDOG_MS})
   if(NOT rc STREQUAL "0")
     fail("expected exit status 0")
   endif()
@@ -119,7 +125,7 @@ elseif(CASE STREQUAL "run_mujoco")
   # --backend mujoco (builds with MuJoCo): 2 s of the bundled stand scenario on the whole robot.
   # The contract of a run (the statistics, the log, no fault but the allowed ones), no trip, and
   # the robot did not fall: its summary line says "standing".
-  replay(ARGS --backend mujoco --duration 2 --scenario ${SCENARIO} --log ${WORK_DIR}/log.csv --watchdog-ms 20)
+  replay(ARGS --backend mujoco --duration 2 --scenario ${SCENARIO} --log ${WORK_DIR}/log.csv --watchdog-ms ${WATCHDOG_MS})
   expect_run(${WORK_DIR}/log.csv 1000)
   if(out MATCHES "stopped: ")
     fail("the run tripped")
