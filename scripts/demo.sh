@@ -35,6 +35,6 @@ build-demo/examples/replay/arms_replay --joint theta32 --input examples/data/non
   --output build-demo/nonsmooth_replayed.csv --summary
 echo "replayed stream written to build-demo/nonsmooth_replayed.csv"
 echo
-# --watchdog-ms 20: the default 2 ms is for a real-time kernel; a VM's descheduling exceeds it.
+# --watchdog-ms 100: the default 2 ms is for a real-time kernel; a VM's descheduling exceeds it (26 ms seen).
 build-demo/examples/rt_runner/arms_rt_runner --duration 10 --scenario examples/scenarios/demo.csv \
-  --watchdog-ms 20 --log build-demo/rt_runner_log.csv
+  --watchdog-ms 100 --log build-demo/rt_runner_log.csv
