@@ -61,15 +61,16 @@
 //! Fast path (e = 0 feasible): 4 subtractions and at most 12 comparisons.
 //! Otherwise: m_2 and m_1 (m_1's root by 1 product, at most 2 piece tests,
 //! detail::Backward3), at most 3 evaluations of G_0' (6 clamps and 3 products
-//! each) and 1 more product for a root inside I_0, and the 12 row checks (packed, two or four at a
-//! time, where SSE2 is there: detail::RowTester). No division, where the
-//! constants are formed once (the trajectory modifier's solve_first): each
-//! root would divide by a slope, a sum of weights, and the reciprocals of the
-//! five slopes met are formed with the constants instead
-//! (detail::Rate3Constants); a division's latency was the longest step on the
-//! path through the hard path (README, Speed). solve() forms the constants,
-//! and so the 5 divisions, on every call (off the data's path). An infeasible start (only from an invalid state) takes
-//! the backward reading instead: 3 divisions (the two reciprocals it forms
+//! each) and 1 more product for a root inside I_0, and the 12 row checks
+//! (packed, two or four at a time, where SSE2 is there: detail::RowTester).
+//! No division, where the constants are formed once (the trajectory
+//! modifier's solve_first): each root would divide by a slope, a sum of
+//! weights, and the reciprocals of the five slopes met are formed with the
+//! constants instead (detail::Rate3Constants); a division's latency was the
+//! longest step on the path through the hard path (README, Speed). solve()
+//! forms the constants, and so the 5 divisions, on every call (off the data's
+//! path). An infeasible start (only from an invalid state) takes the backward
+//! reading instead: 3 divisions (the two reciprocals it forms
 //! and m_0's), at most 2 + 4 piece tests and a forward pass of 3 clamps. No
 //! loop runs more than 3 times; nothing depends on the history. Counted per
 //! call on the README's streams by benchmarks/bench_instructions.cpp (its
@@ -393,6 +394,11 @@ struct RowTester<float> {
 };
 #endif
 
+//! The tolerance of every row test, 4 ulps: 4 eps times the scale of the
+//! quantities involved (step_rows, row_tester_of).
+template <typename Scalar>
+inline constexpr Scalar kRowUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
+
 //! The rows of one step u after `previous` (its four bits, RowKind order), as
 //! every forward pass reports them: a row is active when it holds to 4 ulps
 //! of the quantities involved (the velocity rows' scale is the row tester's,
@@ -402,16 +408,15 @@ struct RowTester<float> {
 template <typename Scalar>
 [[nodiscard, gnu::always_inline]] inline std::uint32_t step_rows(const RowTester<Scalar>& tester, Scalar u,
                                                                  Scalar previous, Scalar a_bound) noexcept {
-  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
-  return tester.bits(u, u - previous, kUlps * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound));
+  const Scalar a_scale = kRowUlps<Scalar> * std::max(std::max(std::fabs(u), std::fabs(previous)), a_bound);
+  return tester.bits(u, u - previous, a_scale);
 }
 
 //! The row tester of step_rows for the bounds vl, vh, al, ah: the velocity
 //! rows' scale is 4 eps max(|vl|, |vh|).
 template <typename Scalar>
 [[nodiscard, gnu::always_inline]] inline RowTester<Scalar> row_tester_of(Scalar vl, Scalar vh, Scalar al, Scalar ah) noexcept {
-  constexpr Scalar kUlps = Scalar(4) * std::numeric_limits<Scalar>::epsilon();
-  return RowTester<Scalar>(vl, vh, al, ah, kUlps * std::max(std::fabs(vl), std::fabs(vh)));
+  return RowTester<Scalar>(vl, vh, al, ah, kRowUlps<Scalar> * std::max(std::fabs(vl), std::fabs(vh)));
 }
 
 //! a_bound of step_rows: max(|al|, |ah|), the acceleration rows' scale floor.
@@ -433,9 +438,8 @@ template <typename Scalar>
 //! division argmin forms: the same bits), m_0 by one division. m_2 and m_1
 //! depend on the commands only, not on theta_ref[k-1], so only the scan of
 //! G_0' and its one division are on the path from one sample's reference to
-//! the next. Always inlined into solve(): as a call it
-//! spilled its pieces and the minimisers to memory (about 20 instructions of
-//! the hard path).
+//! the next. Always inlined into solve(): as a call it spilled its pieces and
+//! the minimisers to memory (about 20 instructions of the hard path).
 //! Bounded work: 1 product for m_1, 1 division for m_0, at most 2 + 4 piece
 //! tests, no loop.
 template <typename Scalar>
@@ -771,7 +775,9 @@ template <typename Scalar>
   const auto slope = [&](const Forward3<Scalar>& f) noexcept {
     return f.u1 == m1 ? k.w0 : (f.u2 == m2 ? k.slope_held1 : k.slope_held2);
   };
-  const auto inverse = [&](const Forward3<Scalar>& f) noexcept {  // 1 / slope(f)
+  // 1 / slope(f), chosen apart (one choice of both, as a pair, made GCC lay the whole hard path out
+  // otherwise: 2.5 instructions more per sample of the worst stream, which does not come here).
+  const auto inverse = [&](const Forward3<Scalar>& f) noexcept {
     return f.u1 == m1 ? k.w0_inverse : (f.u2 == m2 ? k.held1_inverse : k.held2_inverse);
   };
   // Where the regime at lo0 ends.
@@ -1001,8 +1007,9 @@ template <typename Scalar>
 //!       path, 2N differences and 4N comparisons; else N - 1 backward steps
 //!       (step h writes at most 2(N-h)+1 pieces), N - 1 piece scans of at
 //!       most 2(N-1-h)+1 pieces with one division each (G_{N-1} has its root
-//!       at d_{N-1}), and the forward pass of N clamps. No loop runs more than 2N - 1 times. N = 3 reads the
-//!       programme forwards instead (the file comment): no loop at all.
+//!       at d_{N-1}), and the forward pass of N clamps. No loop runs more
+//!       than 2N - 1 times. N = 3 reads the programme forwards instead (the
+//!       file comment): no loop at all.
 template <typename Scalar, std::size_t N>
 [[nodiscard]] RateQpSolution<Scalar, N> solve(const RateQpProblem<Scalar, N>& problem) noexcept {
   const Scalar vl = problem.step_min;
